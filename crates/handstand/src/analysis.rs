@@ -1,0 +1,385 @@
+//! The whole analysis of one press: coordinates in; filtered kinematics, joint loads,
+//! balance, normalization and phases out. The same path serves digitized and simulated
+//! presses.
+
+use crate::balance::{balance_wrist_angle_for_posture, percent_of_planche, planche_torque_nm};
+use crate::center_of_mass::{center_of_mass, center_of_mass_angle};
+use crate::filter::{residual_analysis, zero_lag_low_pass, FilterError};
+use crate::inverse_dynamics::{inverse_dynamics, JointLoads};
+use crate::kinematics::kinematics;
+use crate::phases::{detect_phases, timing, PhaseError, PhaseOptions, Phases, Timing};
+use crate::posture::{hip_angle, shift_into, shoulder_angle, unwrap, Posture, JOINT_NAMES};
+use crate::segments::{BodyModel, LinkId, SegmentError, Subject};
+use crate::vec2::Vec2;
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::fmt;
+
+/// A digitized (or simulated) press: one posture per frame, in metres, times in seconds.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Trial {
+    pub time_s: Vec<f64>,
+    pub postures: Vec<Posture>,
+}
+
+/// The eight coordinate names, in the order `Trial::coordinate` numbers them.
+pub const COORDINATE_NAMES: [&str; 8] = ["wrist_x", "wrist_y", "shoulder_x", "shoulder_y", "hip_x", "hip_y", "ankle_x", "ankle_y"];
+
+impl Trial {
+    /// Coordinate `c` (0..8, see `COORDINATE_NAMES`) of every frame.
+    pub fn coordinate(&self, c: usize) -> Vec<f64> {
+        self.postures.iter().map(|p| { let j = p.joints()[c / 2]; if c % 2 == 0 { j.x } else { j.y } }).collect()
+    }
+
+    fn set_coordinate(&mut self, c: usize, values: &[f64]) {
+        for (p, &v) in self.postures.iter_mut().zip(values) {
+            let mut j = p.joints();
+            if c % 2 == 0 { j[c / 2].x = v } else { j[c / 2].y = v }
+            *p = Posture::from_joints(j);
+        }
+    }
+}
+
+/// How to low-pass the coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CutoffChoice {
+    /// No filtering: derivatives straight from the input.
+    None,
+    /// Winter's zero-lag Butterworth at this cutoff, Hz, for every coordinate.
+    Hz(f64),
+    /// A cutoff per coordinate by Winter's residual analysis.
+    Auto,
+}
+
+/// The cutoffs actually applied.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CutoffUsed {
+    None,
+    Hz(f64),
+    /// One per coordinate, in `COORDINATE_NAMES` order.
+    PerCoordinate([f64; 8]),
+}
+
+/// Which way the gymnast faces in the data.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Facing {
+    /// Decide from the data: a press turns the trunk clockwise when the gymnast faces +x.
+    Auto,
+    PositiveX,
+    NegativeX,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnalysisOptions {
+    pub cutoff: CutoffChoice,
+    pub facing: Facing,
+    pub phases: PhaseOptions,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        AnalysisOptions { cutoff: CutoffChoice::Hz(2.0), facing: Facing::Auto, phases: PhaseOptions::default() }
+    }
+}
+
+/// Fewest frames an analysis accepts: enough for a second difference without filtering,
+/// and for the filter's reflection padding to be meaningful with it.
+pub const MIN_FRAMES: usize = 3;
+pub const MIN_FRAMES_FILTERED: usize = 10;
+
+/// Why a trial cannot be analysed. Frames are numbered from 0.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnalysisError {
+    TooFewFrames { frames: usize, needed: usize },
+    TimeNotIncreasing { frame: usize },
+    NotFinite { frame: usize, coordinate: &'static str },
+    ZeroLengthLink { link: LinkId, frame: usize },
+    Segment(SegmentError),
+    Filter { coordinate: &'static str, error: FilterError },
+    Phase(PhaseError),
+}
+
+impl fmt::Display for AnalysisError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AnalysisError::TooFewFrames { frames, needed } => write!(f, "{frames} frames are too few: at least {needed} are needed"),
+            AnalysisError::TimeNotIncreasing { frame } => write!(f, "time does not increase strictly at frame {frame}"),
+            AnalysisError::NotFinite { frame, coordinate } => write!(f, "{coordinate} is not a finite number at frame {frame}"),
+            AnalysisError::ZeroLengthLink { link, frame } => {
+                let ends = match link { LinkId::Arms => "wrist and shoulder", LinkId::Trunk => "shoulder and hip", LinkId::Legs => "hip and ankle" };
+                write!(f, "the {} have zero length at frame {frame}: {ends} coincide", link.key())
+            }
+            AnalysisError::Segment(e) => write!(f, "{e}"),
+            AnalysisError::Filter { coordinate, error } => write!(f, "cannot filter {coordinate}: {error}"),
+            AnalysisError::Phase(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for AnalysisError {}
+
+/// Everything computed for one frame. Angles in radians, continuous through the trial.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub time_s: f64,
+    /// Filtered joint centres (mirrored if the trial was).
+    pub posture: Posture,
+    pub theta_rad: [f64; 3],
+    pub omega_rad_s: [f64; 3],
+    pub alpha_rad_s2: [f64; 3],
+    pub shoulder_angle_rad: f64,
+    pub hip_angle_rad: f64,
+    /// Whole-body CM relative to the wrist, m.
+    pub cm: Vec2,
+    pub cm_angle_rad: f64,
+    /// At wrist, shoulder, hip.
+    pub loads: JointLoads,
+    pub shoulder_pct_planche: f64,
+    /// The wrist angle that would put the CM above the wrist (`None` if the CM is on it).
+    pub balance_theta1_rad: Option<f64>,
+}
+
+/// The result of `analyze`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Analysis {
+    pub frames: Vec<Frame>,
+    pub model: BodyModel,
+    pub table_name: String,
+    pub sample_rate_hz: f64,
+    pub cutoff: CutoffUsed,
+    pub mirrored: bool,
+    pub planche_torque_nm: f64,
+    pub phases: Phases,
+    pub timing: Timing,
+    /// Median digitized link lengths, m (what the model uses unless the subject overrides).
+    pub measured_lengths_m: [f64; 3],
+    pub warnings: Vec<String>,
+}
+
+/// Joint angles and CM position at one phase event (a column of the paper's Table 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhasePosture {
+    pub wrist_angle_rad: f64,
+    pub shoulder_angle_rad: f64,
+    pub hip_angle_rad: f64,
+    pub cm_angle_rad: f64,
+}
+
+/// The largest normalized shoulder torque between IP and FP.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShoulderPeak {
+    pub frame: usize,
+    pub pct_planche: f64,
+    pub shoulder_angle_rad: f64,
+}
+
+impl Analysis {
+    pub fn phase_posture(&self, frame: usize) -> PhasePosture {
+        let f = &self.frames[frame];
+        PhasePosture { wrist_angle_rad: f.theta_rad[0], shoulder_angle_rad: f.shoulder_angle_rad, hip_angle_rad: f.hip_angle_rad, cm_angle_rad: f.cm_angle_rad }
+    }
+
+    fn movement(&self) -> &[Frame] {
+        &self.frames[self.phases.ip..=self.phases.fp]
+    }
+
+    /// The frame of largest |normalized shoulder torque| from IP to FP, with its signed value.
+    pub fn shoulder_peak(&self) -> ShoulderPeak {
+        let (k, f) = self.movement().iter().enumerate().fold((0, &self.frames[self.phases.ip]), |best, (k, f)| {
+            if f.shoulder_pct_planche.abs() > best.1.shoulder_pct_planche.abs() { (k, f) } else { best }
+        });
+        ShoulderPeak { frame: self.phases.ip + k, pct_planche: f.shoulder_pct_planche, shoulder_angle_rad: f.shoulder_angle_rad }
+    }
+
+    /// Largest |horizontal CM offset from the wrist| from IP to FP, m.
+    pub fn max_cm_horizontal_m(&self) -> f64 {
+        self.movement().iter().map(|f| f.cm.x.abs()).fold(0.0, f64::max)
+    }
+
+    /// Shoulder torque impulse from IP to FP, the integral of |T_shoulder| dt (trapezoids), N m s.
+    pub fn shoulder_impulse_nms(&self) -> f64 {
+        self.movement().windows(2).map(|w| 0.5 * (w[0].loads[1].torque_nm.abs() + w[1].loads[1].torque_nm.abs()) * (w[1].time_s - w[0].time_s)).sum()
+    }
+}
+
+fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
+    let n = trial.time_s.len().min(trial.postures.len());
+    if n < needed {
+        return Err(AnalysisError::TooFewFrames { frames: n, needed });
+    }
+    for (frame, p) in trial.postures.iter().enumerate() {
+        for (j, v) in p.joints().iter().enumerate() {
+            for (c, x) in [(2 * j, v.x), (2 * j + 1, v.y)] {
+                if !x.is_finite() {
+                    return Err(AnalysisError::NotFinite { frame, coordinate: COORDINATE_NAMES[c] });
+                }
+            }
+        }
+        for id in LinkId::ALL {
+            if p.link_lengths()[id.index()] < 1e-9 {
+                return Err(AnalysisError::ZeroLengthLink { link: id, frame });
+            }
+        }
+    }
+    for (k, w) in trial.time_s.windows(2).enumerate() {
+        if !(w[1] > w[0]) || !w[1].is_finite() {
+            return Err(AnalysisError::TimeNotIncreasing { frame: k + 1 });
+        }
+    }
+    Ok(())
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+}
+
+/// Frames whose link length departs from the median by more than this fraction, or jumps by
+/// more than it from one frame to the next, are reported: rigid links do not stretch.
+pub const LENGTH_TOLERANCE: f64 = 0.10;
+
+fn length_warnings(trial: &Trial, medians: &[f64; 3], time_s: &[f64]) -> Vec<String> {
+    let mut out = Vec::new();
+    for id in LinkId::ALL {
+        let i = id.index();
+        let lengths: Vec<f64> = trial.postures.iter().map(|p| p.link_lengths()[i]).collect();
+        let bad: Vec<usize> = (0..lengths.len())
+            .filter(|&k| {
+                let off = (lengths[k] - medians[i]).abs() > LENGTH_TOLERANCE * medians[i];
+                let jump = k > 0 && (lengths[k] - lengths[k - 1]).abs() > LENGTH_TOLERANCE * medians[i];
+                off || jump
+            })
+            .collect();
+        if let Some(&k) = bad.first() {
+            let (a, b) = (JOINT_NAMES[i], JOINT_NAMES[i + 1]);
+            out.push(format!(
+                "{} length ({a} to {b}) departs from its median {:.3} m by more than {:.0} % in {} frame(s), first at frame {k} (t = {:.3} s, {:.3} m): digitizing error or swapped markers?",
+                id.key(), medians[i], 100.0 * LENGTH_TOLERANCE, bad.len(), time_s[k], lengths[k]
+            ));
+        }
+    }
+    out
+}
+
+/// Decides whether to mirror: a press turns the trunk clockwise (theta2 falls) for a gymnast
+/// facing +x. With little net trunk rotation, the hips' mean side of the wrist decides
+/// (behind it, at -x, when facing +x).
+fn faces_negative_x(trial: &Trial) -> bool {
+    let mut theta2: Vec<f64> = trial.postures.iter().map(|p| p.segment_angles()[1]).collect();
+    unwrap(&mut theta2);
+    let turn = theta2[theta2.len() - 1] - theta2[0];
+    if turn.abs() > 30f64.to_radians() {
+        return turn > 0.0;
+    }
+    trial.postures.iter().map(|p| p.hip.x - p.wrist.x).sum::<f64>() > 0.0
+}
+
+/// Analyses one press (MODEL.md §§2-7): filter, differentiate, inverse dynamics, CM,
+/// balance, planche normalization, phases.
+pub fn analyze(trial: &Trial, subject: &Subject, opts: &AnalysisOptions) -> Result<Analysis, AnalysisError> {
+    let needed = if matches!(opts.cutoff, CutoffChoice::None) { MIN_FRAMES } else { MIN_FRAMES_FILTERED };
+    validate(trial, needed)?;
+    let mut warnings = Vec::new();
+    let time_s = &trial.time_s;
+    let steps: Vec<f64> = time_s.windows(2).map(|w| w[1] - w[0]).collect();
+    let step = median(steps.clone());
+    let sample_rate_hz = 1.0 / step;
+    if let Some(worst) = steps.iter().map(|d| (d - step).abs() / step).max_by(f64::total_cmp).filter(|&w| w > 0.01) {
+        warnings.push(format!("time steps vary by up to {:.1} % of the median step; the filter assumes uniform sampling at {sample_rate_hz:.3} Hz", 100.0 * worst));
+    }
+
+    let mirrored = match opts.facing {
+        Facing::Auto => faces_negative_x(trial),
+        Facing::PositiveX => false,
+        Facing::NegativeX => true,
+    };
+    let mut data = trial.clone();
+    if mirrored {
+        data.postures.iter_mut().for_each(|p| *p = p.mirrored());
+        warnings.push("the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame".into());
+    }
+
+    let measured_lengths_m = [0, 1, 2].map(|i| median(data.postures.iter().map(|p| p.link_lengths()[i]).collect()));
+    warnings.extend(length_warnings(&data, &measured_lengths_m, time_s));
+    let wrist_travel = data.postures.iter().map(|p| (p.wrist - data.postures[0].wrist).norm()).fold(0.0, f64::max);
+    if wrist_travel > 0.05 {
+        warnings.push(format!("the wrist moves up to {:.1} cm from its first position; the model pins it to the bar", 100.0 * wrist_travel));
+    }
+
+    let cutoff = match opts.cutoff {
+        CutoffChoice::None => CutoffUsed::None,
+        CutoffChoice::Hz(hz) => {
+            for c in 0..8 {
+                let y = zero_lag_low_pass(&data.coordinate(c), hz, sample_rate_hz).map_err(|error| AnalysisError::Filter { coordinate: COORDINATE_NAMES[c], error })?;
+                data.set_coordinate(c, &y);
+            }
+            CutoffUsed::Hz(hz)
+        }
+        CutoffChoice::Auto => {
+            let mut chosen = [0.0; 8];
+            for (c, slot) in chosen.iter_mut().enumerate() {
+                let err = |error| AnalysisError::Filter { coordinate: COORDINATE_NAMES[c], error };
+                let x = data.coordinate(c);
+                let r = residual_analysis(&x, sample_rate_hz).map_err(err)?;
+                data.set_coordinate(c, &zero_lag_low_pass(&x, r.cutoff_hz, sample_rate_hz).map_err(err)?);
+                *slot = r.cutoff_hz;
+            }
+            CutoffUsed::PerCoordinate(chosen)
+        }
+    };
+
+    let model = subject.body_model(measured_lengths_m).map_err(AnalysisError::Segment)?;
+    let kin = kinematics(time_s, &data.postures, &model);
+    let planche = planche_torque_nm(&model);
+
+    let mut theta = kin.theta_rad.clone();
+    theta.iter_mut().for_each(|t| shift_into(t, 0.0));
+    let mut shoulder: Vec<f64> = (0..time_s.len()).map(|k| shoulder_angle(theta[0][k], theta[1][k])).collect();
+    let mut hip: Vec<f64> = (0..time_s.len()).map(|k| hip_angle(theta[1][k], theta[2][k])).collect();
+    shift_into(&mut shoulder, -FRAC_PI_2);
+    shift_into(&mut hip, -FRAC_PI_2);
+
+    let frames: Vec<Frame> = (0..time_s.len())
+        .map(|k| {
+            let posture = data.postures[k];
+            let loads = inverse_dynamics(&model, &posture, &kin.link_motion(k));
+            let cm = center_of_mass(&model, &posture);
+            Frame {
+                time_s: time_s[k],
+                posture,
+                theta_rad: [theta[0][k], theta[1][k], theta[2][k]],
+                omega_rad_s: [kin.omega_rad_s[0][k], kin.omega_rad_s[1][k], kin.omega_rad_s[2][k]],
+                alpha_rad_s2: [kin.alpha_rad_s2[0][k], kin.alpha_rad_s2[1][k], kin.alpha_rad_s2[2][k]],
+                shoulder_angle_rad: shoulder[k],
+                hip_angle_rad: hip[k],
+                cm,
+                cm_angle_rad: center_of_mass_angle(cm),
+                loads,
+                shoulder_pct_planche: percent_of_planche(loads[1].torque_nm, planche),
+                balance_theta1_rad: balance_wrist_angle_for_posture(theta[0][k], cm),
+            }
+        })
+        .collect();
+
+    let phases = detect_phases(time_s, &kin.omega_rad_s[1], &kin.omega_rad_s[2], &hip, &opts.phases).map_err(AnalysisError::Phase)?;
+    let timing = timing(time_s, &phases);
+    if frames[phases.fp].shoulder_angle_rad < 0.75 * PI {
+        warnings.push(format!(
+            "the shoulder angle at FP is only {:.0}°: the press may not reach the handstand",
+            frames[phases.fp].shoulder_angle_rad.to_degrees()
+        ));
+    }
+    Ok(Analysis {
+        frames,
+        model,
+        table_name: subject.table.name.to_string(),
+        sample_rate_hz,
+        cutoff,
+        mirrored,
+        planche_torque_nm: planche,
+        phases,
+        timing,
+        measured_lengths_m,
+        warnings,
+    })
+}

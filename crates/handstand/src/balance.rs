@@ -1,0 +1,126 @@
+//! Balance over the hands and the planche reference torque (MODEL.md §5).
+
+use crate::center_of_mass::center_of_mass;
+use crate::posture::{segment_angles_from_joints, Posture};
+use crate::segments::BodyModel;
+use crate::vec2::{Vec2, G_M_S2};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// The wrist angle theta1 (rad) that puts the whole-body CM exactly above the wrist for the
+/// given shoulder and hip joint angles (rad), with the model's link lengths.
+///
+/// With S and H fixed the body is rigid, and changing theta1 turns it about the wrist. Let
+/// `c0` be the wrist-to-CM vector with theta1 = 0; then theta1 turns it to angle
+/// `theta1 + atan2(c0_y, c0_x)`, and the CM is above the wrist when that is pi/2:
+///
+/// ```text
+/// theta1* = pi/2 - atan2(c0_y, c0_x)      (returned in [0, 2 pi))
+/// ```
+///
+/// `None` when the CM coincides with the wrist (the body folded so that every direction
+/// balances it, or none does): no wrist angle is singled out.
+pub fn balance_wrist_angle(model: &BodyModel, shoulder_rad: f64, hip_rad: f64) -> Option<f64> {
+    let theta = segment_angles_from_joints(0.0, shoulder_rad, hip_rad);
+    let posture = Posture::from_angles(Vec2::ZERO, theta, model.links.map(|l| l.length_m));
+    let c0 = center_of_mass(model, &posture);
+    if c0.norm() <= 1e-12 * model.links.iter().map(|l| l.length_m).sum::<f64>() {
+        return None;
+    }
+    Some((FRAC_PI_2 - c0.angle()).rem_euclid(TAU))
+}
+
+/// The balance angle for an observed posture: the wrist angle that turns this very posture
+/// rigidly about the wrist until its CM is above it, `theta1 + pi/2 - angle(r_wcm)`, taken
+/// within pi of the observed theta1. Uses the digitized geometry, so it agrees exactly with
+/// the CM angle reported for the same frame.
+pub fn balance_wrist_angle_for_posture(theta1_rad: f64, cm_from_wrist: Vec2) -> Option<f64> {
+    if cm_from_wrist.norm() == 0.0 {
+        return None;
+    }
+    let delta = FRAC_PI_2 - cm_from_wrist.angle();
+    Some(theta1_rad + (delta + PI).rem_euclid(TAU) - PI)
+}
+
+/// Shoulder torque (N m) that holds a planche: trunk and legs horizontal behind the shoulder
+/// and in line (theta2 = theta3 = pi), at rest. Only the trunk and legs are distal to the
+/// shoulder, so the arm angle does not enter:
+///
+/// ```text
+/// T_planche = -g (m2 r2 + m3 (l2 + r3))
+/// ```
+///
+/// Negative (clockwise) for a gymnast facing +x; normalized shoulder torque is
+/// `100 T_shoulder / T_planche`, so a planche-like effort is +100 %.
+pub fn planche_torque_nm(model: &BodyModel) -> f64 {
+    let [_, trunk, legs] = model.links;
+    -G_M_S2 * (trunk.mass_kg * trunk.com_m + legs.mass_kg * (trunk.length_m + legs.com_m))
+}
+
+/// `100 T / T_planche`.
+pub fn percent_of_planche(torque_nm: f64, planche_torque_nm: f64) -> f64 {
+    100.0 * torque_nm / planche_torque_nm
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::segments::{dempster, Subject};
+
+    fn model() -> BodyModel {
+        Subject::new(62.0, dempster()).body_model([0.62, 0.52, 0.86]).unwrap()
+    }
+
+    /// The CM's horizontal offset from the wrist at wrist angle `t1` for fixed S and H.
+    fn cm_x(m: &BodyModel, t1: f64, s: f64, h: f64) -> Vec2 {
+        let th = segment_angles_from_joints(t1, s, h);
+        center_of_mass(m, &Posture::from_angles(Vec2::ZERO, th, m.links.map(|l| l.length_m)))
+    }
+
+    #[test]
+    fn closed_form_matches_a_numerical_root() {
+        let m = model();
+        for (s, h) in [(0.2, 1.6), (1.8, 0.6), (2.4, 1.2), (3.1, 3.1), (1.0, 0.4)] {
+            let closed = balance_wrist_angle(&m, s, h).unwrap();
+            // Bisection on cm_x over the half turn where the CM is above the wrist.
+            let (mut lo, mut hi) = (closed - 1.0, closed + 1.0);
+            assert!(cm_x(&m, lo, s, h).x > 0.0 && cm_x(&m, hi, s, h).x < 0.0);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if cm_x(&m, mid, s, h).x > 0.0 { lo = mid } else { hi = mid }
+            }
+            assert!((closed - 0.5 * (lo + hi)).abs() < 1e-12, "S {s} H {h}");
+            assert!(cm_x(&m, closed, s, h).y > 0.0);
+        }
+    }
+
+    #[test]
+    fn posture_form_agrees_with_the_closed_form() {
+        let m = model();
+        let (s, h, t1) = (2.0, 0.7, 1.3);
+        let c = cm_x(&m, t1, s, h);
+        let from_posture = balance_wrist_angle_for_posture(t1, c).unwrap();
+        let closed = balance_wrist_angle(&m, s, h).unwrap();
+        assert!(((from_posture - closed).rem_euclid(TAU)).min((closed - from_posture).rem_euclid(TAU)) < 1e-12);
+        assert!((from_posture - t1).abs() <= PI);
+    }
+
+    #[test]
+    fn a_cm_on_the_wrist_has_no_balance_angle() {
+        // Arms 0.62 m, trunk 0.52 m folded back along them (S = 0), legs 0.10 m in line with
+        // the trunk (H = pi), ending at the wrist, with all the mass at the ankle.
+        let mut m = model();
+        let link = |mass_kg, length_m, com_m| crate::segments::Link { mass_kg, length_m, com_m, inertia_kgm2: 0.1 };
+        m.links = [link(1e-300, 0.62, 0.3), link(1e-300, 0.52, 0.2), link(10.0, 0.10, 0.10)];
+        assert_eq!(balance_wrist_angle(&m, 0.0, PI), None);
+        assert_eq!(balance_wrist_angle_for_posture(0.3, Vec2::ZERO), None);
+    }
+
+    #[test]
+    fn planche_torque_formula() {
+        let m = model();
+        let t = planche_torque_nm(&m);
+        let expected = -9.81 * (0.578 * 62.0 * 0.34 * 0.52 + 0.322 * 62.0 * (0.52 + 0.447 * 0.86));
+        assert!((t - expected).abs() < 1e-9);
+        assert!((percent_of_planche(t, t) - 100.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,34 @@
+//! # handstand
+//!
+//! The biomechanical model of the press handstand of Prassas (1988): a planar chain of three
+//! rigid links (arms, trunk with head and neck, legs) pinned at the wrist, with conventions
+//! as fixed in the project's MODEL.md. The crate does no I/O: build a [`segments::Subject`],
+//! give it a [`analysis::Trial`] of postures over time, and read the [`analysis::Analysis`].
+//!
+//! ```
+//! use handstand::{analysis::*, posture::Posture, segments::*, vec2::Vec2};
+//! // A body turning slowly about the wrist, straight arms and a fixed pike.
+//! let time_s: Vec<f64> = (0..64).map(|k| k as f64 / 32.0).collect();
+//! let postures = time_s.iter().map(|&t| {
+//!     let th1 = 1.6 - 0.3 * (1.0 - (t * 1.5).cos());
+//!     Posture::from_angles(Vec2::ZERO, [th1, th1 + 2.0, th1 + 4.0], [0.6, 0.55, 0.9])
+//! }).collect();
+//! let subject = Subject::new(65.0, dempster());
+//! let opts = AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() };
+//! let a = analyze(&Trial { time_s, postures }, &subject, &opts).unwrap();
+//! println!("shoulder torque at frame 10: {:.1} N m", a.frames[10].loads[1].torque_nm);
+//! ```
+
+pub mod vec2;
+pub mod segments;
+pub mod posture;
+pub mod gaps;
+pub mod filter;
+pub mod differentiation;
+pub mod kinematics;
+pub mod center_of_mass;
+pub mod inverse_dynamics;
+pub mod lagrangian;
+pub mod balance;
+pub mod phases;
+pub mod analysis;

@@ -1,0 +1,452 @@
+//! Segment parameters: the three links of the model, the anthropometric tables they come
+//! from, and their scaling to a subject (MODEL.md §3).
+//!
+//! Each link is described by its mass `m`, length `l`, the distance `r` of its centre of mass
+//! from the chain-proximal end (wrist for the arms, shoulder for the trunk, hip for the legs)
+//! and its moment of inertia `I` about its own centre of mass. A table gives these as
+//! fractions: `m = f_m M`, `r = f_r l`, `I = m (f_k l)²` with `f_k` the radius of gyration
+//! about the centre of mass as a fraction of the link length.
+
+use std::fmt;
+
+/// The three links, in chain order from the bar.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LinkId {
+    Arms,
+    Trunk,
+    Legs,
+}
+
+impl LinkId {
+    pub const ALL: [LinkId; 3] = [LinkId::Arms, LinkId::Trunk, LinkId::Legs];
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The key a subject file and the outputs use for this link.
+    pub fn key(self) -> &'static str {
+        match self {
+            LinkId::Arms => "arms",
+            LinkId::Trunk => "trunk",
+            LinkId::Legs => "legs",
+        }
+    }
+
+    /// The joint at the link's chain-proximal end.
+    pub fn proximal_joint(self) -> &'static str {
+        match self {
+            LinkId::Arms => "wrist",
+            LinkId::Trunk => "shoulder",
+            LinkId::Legs => "hip",
+        }
+    }
+}
+
+/// One rigid link of the model, in SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Link {
+    pub mass_kg: f64,
+    pub length_m: f64,
+    /// Distance of the link's centre of mass from its chain-proximal end, along the link.
+    pub com_m: f64,
+    /// Moment of inertia about the link's own centre of mass, about the medio-lateral axis.
+    pub inertia_kgm2: f64,
+}
+
+impl Link {
+    /// Centre-of-mass location as a fraction of the link length from the proximal end.
+    pub fn com_fraction(&self) -> f64 {
+        self.com_m / self.length_m
+    }
+}
+
+/// The three links of a subject: arms (wrist to shoulder), trunk with head and neck
+/// (shoulder to hip), legs (hip to ankle).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyModel {
+    pub links: [Link; 3],
+}
+
+impl BodyModel {
+    pub fn link(&self, id: LinkId) -> &Link {
+        &self.links[id.index()]
+    }
+
+    pub fn total_mass_kg(&self) -> f64 {
+        self.links.iter().map(|l| l.mass_kg).sum()
+    }
+}
+
+/// Fractions that describe one link in an anthropometric table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkFractions {
+    /// Link mass / body mass.
+    pub mass: f64,
+    /// CM distance from the chain-proximal end / link length.
+    pub com: f64,
+    /// Radius of gyration about the CM / link length.
+    pub gyration: f64,
+}
+
+/// An anthropometric table for the three links.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SegmentTable {
+    /// The name a subject file uses to select the table.
+    pub name: &'static str,
+    /// Where the numbers come from.
+    pub source: &'static str,
+    pub links: [LinkFractions; 3],
+}
+
+/// Dempster (1955) as tabulated by Winter (2009), Table 4.1, lumped into the three links of
+/// MODEL.md §3: 2 x total arm (hand included), trunk-head-neck, 2 x total leg (foot included).
+pub fn dempster() -> SegmentTable {
+    SegmentTable {
+        name: "dempster",
+        source: "Dempster (1955), WADC TR 55-159, as tabulated by Winter (2009), Biomechanics and Motor Control of Human Movement, 4th ed., Table 4.1",
+        links: [
+            LinkFractions { mass: 0.100, com: 0.470, gyration: 0.368 },
+            LinkFractions { mass: 0.578, com: 0.340, gyration: 0.503 },
+            LinkFractions { mass: 0.322, com: 0.447, gyration: 0.326 },
+        ],
+    }
+}
+
+/// A segment of an anthropometric table placed along a link: its mass fraction of the body,
+/// its length, the position of its CM along the link, and its radius of gyration.
+#[derive(Clone, Copy, Debug)]
+pub struct PlacedSegment {
+    pub mass_fraction: f64,
+    /// Distance of the segment's CM from the link's proximal end, metres (may be negative:
+    /// the head lies beyond the shoulder end of the trunk link).
+    pub com_from_link_start_m: f64,
+    /// Radius of gyration about the segment's own CM, metres.
+    pub gyration_m: f64,
+}
+
+/// Combines collinear segments into one link of length `link_length_m`:
+/// `m = sum m_j`, `r = sum m_j r_j / m`, `I = sum m_j (k_j² + (r_j - r)²)` (parallel axes),
+/// then expresses the result as table fractions.
+pub fn compose_link(parts: &[PlacedSegment], link_length_m: f64) -> LinkFractions {
+    let mass: f64 = parts.iter().map(|p| p.mass_fraction).sum();
+    let com = parts.iter().map(|p| p.mass_fraction * p.com_from_link_start_m).sum::<f64>() / mass;
+    let inertia: f64 = parts
+        .iter()
+        .map(|p| p.mass_fraction * (p.gyration_m.powi(2) + (p.com_from_link_start_m - com).powi(2)))
+        .sum();
+    LinkFractions {
+        mass,
+        com: com / link_length_m,
+        gyration: (inertia / mass).sqrt() / link_length_m,
+    }
+}
+
+/// One segment of de Leva (1996), Table 4: mass %, CM % of length from the proximal endpoint,
+/// radius of gyration % about the transverse (medio-lateral) axis, mean length in mm.
+struct DeLevaSegment {
+    mass_pct: f64,
+    com_pct: f64,
+    transverse_gyration_pct: f64,
+    length_mm: f64,
+}
+
+impl DeLevaSegment {
+    fn gyration_m(&self) -> f64 {
+        self.transverse_gyration_pct / 100.0 * self.length_mm / 1000.0
+    }
+}
+
+/// de Leva's segments of one sex, in the order head, trunk, upper arm, forearm, hand, thigh,
+/// shank, foot.
+struct DeLevaSex {
+    head: DeLevaSegment,
+    trunk: DeLevaSegment,
+    upper_arm: DeLevaSegment,
+    forearm: DeLevaSegment,
+    hand: DeLevaSegment,
+    thigh: DeLevaSegment,
+    shank: DeLevaSegment,
+    foot: DeLevaSegment,
+}
+
+fn seg(mass_pct: f64, com_pct: f64, transverse_gyration_pct: f64, length_mm: f64) -> DeLevaSegment {
+    DeLevaSegment { mass_pct, com_pct, transverse_gyration_pct, length_mm }
+}
+
+/// Lumps de Leva's segments into the model's three links.
+///
+/// Assumptions (stated because de Leva's segments do not end where the model's links do):
+/// the trunk (CERV to MIDH) spans the trunk link, with the cervicale taken at shoulder level
+/// and the head (vertex to CERV) beyond it; the hand and the foot are placed with their CM at
+/// the wrist and ankle joint centres (in a press the hand lies on the bar and the foot at
+/// roughly right angles to the shank, so neither extends the link's line); two arms and two
+/// legs. The radius of gyration is de Leva's "transverse" column, which is about the
+/// medio-lateral axis: the axis of rotation of a sagittal-plane model.
+fn de_leva_links(s: &DeLevaSex) -> [LinkFractions; 3] {
+    let m = |x: &DeLevaSegment| x.mass_pct / 100.0;
+    let len = |x: &DeLevaSegment| x.length_mm / 1000.0;
+    // Arms, measured from the wrist: forearm (elbow to wrist) then upper arm (shoulder to elbow);
+    // de Leva's CM fractions are from the proximal (shoulder, elbow) ends.
+    let arm_length = len(&s.forearm) + len(&s.upper_arm);
+    let arms = compose_link(
+        &[
+            PlacedSegment { mass_fraction: 2.0 * m(&s.hand), com_from_link_start_m: 0.0, gyration_m: s.hand.gyration_m() },
+            PlacedSegment {
+                mass_fraction: 2.0 * m(&s.forearm),
+                com_from_link_start_m: (1.0 - s.forearm.com_pct / 100.0) * len(&s.forearm),
+                gyration_m: s.forearm.gyration_m(),
+            },
+            PlacedSegment {
+                mass_fraction: 2.0 * m(&s.upper_arm),
+                com_from_link_start_m: len(&s.forearm) + (1.0 - s.upper_arm.com_pct / 100.0) * len(&s.upper_arm),
+                gyration_m: s.upper_arm.gyration_m(),
+            },
+        ],
+        arm_length,
+    );
+    // Trunk from the shoulder (CERV) to the hip (MIDH); the head's CM is (1 - f) of its length
+    // beyond CERV, f measured from the vertex.
+    let trunk = compose_link(
+        &[
+            PlacedSegment {
+                mass_fraction: m(&s.head),
+                com_from_link_start_m: -(1.0 - s.head.com_pct / 100.0) * len(&s.head),
+                gyration_m: s.head.gyration_m(),
+            },
+            PlacedSegment {
+                mass_fraction: m(&s.trunk),
+                com_from_link_start_m: s.trunk.com_pct / 100.0 * len(&s.trunk),
+                gyration_m: s.trunk.gyration_m(),
+            },
+        ],
+        len(&s.trunk),
+    );
+    let leg_length = len(&s.thigh) + len(&s.shank);
+    let legs = compose_link(
+        &[
+            PlacedSegment {
+                mass_fraction: 2.0 * m(&s.thigh),
+                com_from_link_start_m: s.thigh.com_pct / 100.0 * len(&s.thigh),
+                gyration_m: s.thigh.gyration_m(),
+            },
+            PlacedSegment {
+                mass_fraction: 2.0 * m(&s.shank),
+                com_from_link_start_m: len(&s.thigh) + s.shank.com_pct / 100.0 * len(&s.shank),
+                gyration_m: s.shank.gyration_m(),
+            },
+            PlacedSegment { mass_fraction: 2.0 * m(&s.foot), com_from_link_start_m: leg_length, gyration_m: s.foot.gyration_m() },
+        ],
+        leg_length,
+    );
+    // de Leva's percentages sum to 100 % over the whole body; renormalize the three links so
+    // that a subject's link masses add up to the body mass exactly.
+    let total = arms.mass + trunk.mass + legs.mass;
+    [arms, trunk, legs].map(|l| LinkFractions { mass: l.mass / total, ..l })
+}
+
+const DE_LEVA_SOURCE_PREFIX: &str = "de Leva (1996), Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters, J. Biomech. 29(9):1223-1230, Table 4 (transverse radii), lumped into three links";
+
+fn de_leva_male_segments() -> DeLevaSex {
+    DeLevaSex {
+        head: seg(6.94, 59.76, 37.6, 242.9),
+        trunk: seg(43.46, 51.38, 30.6, 603.3),
+        upper_arm: seg(2.71, 57.72, 26.9, 281.7),
+        forearm: seg(1.62, 45.74, 26.5, 268.9),
+        hand: seg(0.61, 79.00, 51.3, 86.2),
+        thigh: seg(14.16, 40.95, 32.9, 422.2),
+        shank: seg(4.33, 44.59, 24.9, 434.0),
+        foot: seg(1.37, 44.15, 24.5, 258.1),
+    }
+}
+
+fn de_leva_female_segments() -> DeLevaSex {
+    DeLevaSex {
+        head: seg(6.68, 58.94, 35.9, 243.7),
+        trunk: seg(42.57, 41.51, 29.2, 614.8),
+        upper_arm: seg(2.55, 57.54, 26.0, 275.1),
+        forearm: seg(1.38, 45.59, 25.7, 264.3),
+        hand: seg(0.56, 74.74, 45.4, 78.0),
+        thigh: seg(14.78, 36.12, 36.4, 368.5),
+        shank: seg(4.81, 44.16, 26.7, 432.3),
+        foot: seg(1.29, 40.14, 27.9, 228.3),
+    }
+}
+
+/// de Leva (1996), male.
+pub fn de_leva_male() -> SegmentTable {
+    SegmentTable { name: "de_leva_male", source: DE_LEVA_SOURCE_PREFIX, links: de_leva_links(&de_leva_male_segments()) }
+}
+
+/// de Leva (1996), female.
+pub fn de_leva_female() -> SegmentTable {
+    SegmentTable { name: "de_leva_female", source: DE_LEVA_SOURCE_PREFIX, links: de_leva_links(&de_leva_female_segments()) }
+}
+
+/// The names `table_by_name` accepts.
+pub const TABLE_NAMES: [&str; 3] = ["dempster", "de_leva_male", "de_leva_female"];
+
+pub fn table_by_name(name: &str) -> Option<SegmentTable> {
+    match name {
+        "dempster" => Some(dempster()),
+        "de_leva_male" => Some(de_leva_male()),
+        "de_leva_female" => Some(de_leva_female()),
+        _ => None,
+    }
+}
+
+/// What a subject file may say about one link; anything left `None` comes from the table.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LinkOverrides {
+    pub length_m: Option<f64>,
+    pub mass_kg: Option<f64>,
+    pub com_m: Option<f64>,
+    pub inertia_kgm2: Option<f64>,
+}
+
+/// A gymnast: body mass, the table to scale, and per-link overrides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Subject {
+    pub mass_kg: f64,
+    pub table: SegmentTable,
+    pub overrides: [LinkOverrides; 3],
+}
+
+/// Why a subject's link parameters are unusable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SegmentError {
+    /// `what` names the parameter, e.g. `mass_kg` or `trunk.length_m`.
+    NotPositive { what: String, value: f64 },
+}
+
+impl fmt::Display for SegmentError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SegmentError::NotPositive { what, value } => {
+                write!(f, "{what} must be a positive, finite number (got {value})")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SegmentError {}
+
+fn positive(what: String, value: f64) -> Result<f64, SegmentError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(SegmentError::NotPositive { what, value })
+    }
+}
+
+impl Subject {
+    pub fn new(mass_kg: f64, table: SegmentTable) -> Self {
+        Subject { mass_kg, table, overrides: [LinkOverrides::default(); 3] }
+    }
+
+    /// Scales the table to this subject. `lengths_m` are the link lengths measured from the
+    /// data (used where the subject gives none). A mass override keeps the table's radius of
+    /// gyration unless the inertia is overridden too.
+    pub fn body_model(&self, lengths_m: [f64; 3]) -> Result<BodyModel, SegmentError> {
+        positive("mass_kg".into(), self.mass_kg)?;
+        let mut links = [Link { mass_kg: 0.0, length_m: 0.0, com_m: 0.0, inertia_kgm2: 0.0 }; 3];
+        for id in LinkId::ALL {
+            let i = id.index();
+            let (o, f) = (&self.overrides[i], &self.table.links[i]);
+            let key = |k: &str| format!("{}.{k}", id.key());
+            let length_m = positive(key("length_m"), o.length_m.unwrap_or(lengths_m[i]))?;
+            let mass_kg = positive(key("mass_kg"), o.mass_kg.unwrap_or(f.mass * self.mass_kg))?;
+            let com_m = o.com_m.unwrap_or(f.com * length_m);
+            if !com_m.is_finite() {
+                return Err(SegmentError::NotPositive { what: key("com_m"), value: com_m });
+            }
+            let inertia_kgm2 = positive(key("inertia_kgm2"), o.inertia_kgm2.unwrap_or(mass_kg * (f.gyration * length_m).powi(2)))?;
+            links[i] = Link { mass_kg, length_m, com_m, inertia_kgm2 };
+        }
+        Ok(BodyModel { links })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_table_sums_to_the_body_mass() {
+        for name in TABLE_NAMES {
+            let t = table_by_name(name).unwrap();
+            let sum: f64 = t.links.iter().map(|l| l.mass).sum();
+            assert!((sum - 1.0).abs() < 1e-12, "{name}: {sum}");
+            assert_eq!(t.name, name);
+        }
+    }
+
+    #[test]
+    fn composing_one_segment_returns_it() {
+        let f = compose_link(&[PlacedSegment { mass_fraction: 0.3, com_from_link_start_m: 0.2, gyration_m: 0.1 }], 0.5);
+        assert!((f.mass - 0.3).abs() < 1e-15 && (f.com - 0.4).abs() < 1e-15 && (f.gyration - 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn composing_two_point_masses_uses_parallel_axes() {
+        // Two equal point masses 1 m apart: CM midway, radius of gyration 0.5 m.
+        let p = |r| PlacedSegment { mass_fraction: 0.5, com_from_link_start_m: r, gyration_m: 0.0 };
+        let f = compose_link(&[p(0.0), p(1.0)], 1.0);
+        assert!((f.com - 0.5).abs() < 1e-15 && (f.gyration - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn de_leva_percentages_cover_the_whole_body() {
+        // Head, trunk, two arms and two legs are the whole body: de Leva's masses sum to 100 %
+        // up to his rounding (0.05 %). A mistyped entry breaks this.
+        for s in [de_leva_male_segments(), de_leva_female_segments()] {
+            let paired = s.upper_arm.mass_pct + s.forearm.mass_pct + s.hand.mass_pct + s.thigh.mass_pct + s.shank.mass_pct + s.foot.mass_pct;
+            let total = s.head.mass_pct + s.trunk.mass_pct + 2.0 * paired;
+            assert!((total - 100.0).abs() < 0.05, "{total}");
+        }
+    }
+
+    #[test]
+    fn de_leva_cm_locations_are_plausible() {
+        // CM locations of the lumped links lie near Dempster's (same anatomy, other subjects
+        // and methods): within 25 %, where a head put on the wrong side of the shoulder moves
+        // the trunk CM by about 50 %.
+        let d = dempster();
+        for t in [de_leva_male(), de_leva_female()] {
+            for (a, b) in t.links.iter().zip(d.links.iter()) {
+                assert!((a.com - b.com).abs() / b.com < 0.25, "{}: {} vs Dempster {}", t.name, a.com, b.com);
+            }
+        }
+    }
+
+    #[test]
+    fn de_leva_male_trunk_by_hand() {
+        // Head 6.94 % with CM 0.4024 x 0.2429 m beyond the shoulder, r = 0.376 x 0.2429 m;
+        // trunk 43.46 % with CM 0.5138 x 0.6033 m below it, r = 0.306 x 0.6033 m.
+        let (mh, xh, kh): (f64, f64, f64) = (6.94, -0.4024 * 0.2429, 0.376 * 0.2429);
+        let (mt, xt, kt): (f64, f64, f64) = (43.46, 0.5138 * 0.6033, 0.306 * 0.6033);
+        let x = (mh * xh + mt * xt) / (mh + mt);
+        let k = ((mh * (kh * kh + (xh - x) * (xh - x)) + mt * (kt * kt + (xt - x) * (xt - x))) / (mh + mt)).sqrt();
+        let trunk = de_leva_male().links[1];
+        assert!((trunk.com - x / 0.6033).abs() < 1e-12);
+        assert!((trunk.gyration - k / 0.6033).abs() < 1e-12);
+    }
+
+    #[test]
+    fn scaling_follows_the_table_and_overrides() {
+        let mut s = Subject::new(70.0, dempster());
+        let m = s.body_model([0.6, 0.55, 0.9]).unwrap();
+        assert!((m.links[1].mass_kg - 0.578 * 70.0).abs() < 1e-12);
+        assert!((m.links[2].com_m - 0.447 * 0.9).abs() < 1e-12);
+        assert!((m.links[0].inertia_kgm2 - 7.0 * (0.368f64 * 0.6).powi(2)).abs() < 1e-12);
+        s.overrides[2] = LinkOverrides { length_m: Some(1.0), mass_kg: Some(20.0), ..Default::default() };
+        let m = s.body_model([0.6, 0.55, 0.9]).unwrap();
+        assert_eq!(m.links[2].length_m, 1.0);
+        assert!((m.links[2].inertia_kgm2 - 20.0 * 0.326f64.powi(2)).abs() < 1e-12);
+        s.overrides[1].length_m = Some(0.0);
+        assert_eq!(
+            s.body_model([0.6, 0.55, 0.9]).unwrap_err(),
+            SegmentError::NotPositive { what: "trunk.length_m".into(), value: 0.0 }
+        );
+    }
+}
