@@ -1,1 +1,9 @@
+//! File formats of handstand: reading trials and subjects, writing results. The model
+//! itself lives in the `handstand` crate and does no I/O.
 
+pub mod error;
+pub mod trial_csv;
+pub mod subject_toml;
+pub mod output;
+
+pub use error::InputError;

@@ -20,13 +20,37 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// `None` when the CM coincides with the wrist (the body folded so that every direction
 /// balances it, or none does): no wrist angle is singled out.
 pub fn balance_wrist_angle(model: &BodyModel, shoulder_rad: f64, hip_rad: f64) -> Option<f64> {
+    wrist_angle_for_cm_offset(model, shoulder_rad, hip_rad, 0.0)
+}
+
+/// The wrist angle theta1 (rad, in [0, 2 pi)) that puts the CM at horizontal offset `cm_x_m`
+/// from the wrist, above it, for the given shoulder and hip joint angles: with `rho = |c0|`,
+/// the CM vector must point at `acos(cm_x / rho)`, so `theta1 = acos(cm_x / rho) - angle(c0)`.
+/// `None` when no rotation reaches that offset (`|cm_x| >= rho`, or the CM on the wrist).
+/// `balance_wrist_angle` is the case `cm_x = 0`.
+pub fn wrist_angle_for_cm_offset(model: &BodyModel, shoulder_rad: f64, hip_rad: f64, cm_x_m: f64) -> Option<f64> {
     let theta = segment_angles_from_joints(0.0, shoulder_rad, hip_rad);
     let posture = Posture::from_angles(Vec2::ZERO, theta, model.links.map(|l| l.length_m));
     let c0 = center_of_mass(model, &posture);
-    if c0.norm() <= 1e-12 * model.links.iter().map(|l| l.length_m).sum::<f64>() {
+    let rho = c0.norm();
+    if rho <= 1e-12 * model.links.iter().map(|l| l.length_m).sum::<f64>() || cm_x_m.abs() >= rho {
         return None;
     }
-    Some((FRAC_PI_2 - c0.angle()).rem_euclid(TAU))
+    Some(((cm_x_m / rho).acos() - c0.angle()).rem_euclid(TAU))
+}
+
+/// The paper's Equation 2 solved for the wrist angle: with the trunk and leg angles theta2,
+/// theta3 given, the CM's horizontal offset from the wrist is
+/// `M x = A cos theta1 + B cos theta2 + C cos theta3`, `A = m1 r1 + (m2 + m3) l1`,
+/// `B = m2 r2 + m3 l2`, `C = m3 r3`. Returns the theta1 in (0, pi) (arms up from the hands)
+/// that gives offset `cm_x_m`, or `None` where none does.
+pub fn wrist_angle_for_segments(model: &BodyModel, theta2_rad: f64, theta3_rad: f64, cm_x_m: f64) -> Option<f64> {
+    let [arms, trunk, legs] = model.links;
+    let a = arms.mass_kg * arms.com_m + (trunk.mass_kg + legs.mass_kg) * arms.length_m;
+    let b = trunk.mass_kg * trunk.com_m + legs.mass_kg * trunk.length_m;
+    let c = legs.mass_kg * legs.com_m;
+    let cos1 = (model.total_mass_kg() * cm_x_m - b * theta2_rad.cos() - c * theta3_rad.cos()) / a;
+    (cos1.abs() < 1.0).then(|| cos1.acos())
 }
 
 /// The balance angle for an observed posture: the wrist angle that turns this very posture
@@ -91,6 +115,22 @@ mod tests {
             assert!((closed - 0.5 * (lo + hi)).abs() < 1e-12, "S {s} H {h}");
             assert!(cm_x(&m, closed, s, h).y > 0.0);
         }
+    }
+
+    #[test]
+    fn offsets_and_equation_2_agree() {
+        let m = model();
+        let (s, h) = (1.9, 0.6);
+        for x in [-0.05, 0.0, 0.03] {
+            let t1 = wrist_angle_for_cm_offset(&m, s, h, x).unwrap();
+            let c = cm_x(&m, t1, s, h);
+            assert!((c.x - x).abs() < 1e-12 && c.y > 0.0);
+            let th = segment_angles_from_joints(t1, s, h);
+            let t1_eq2 = wrist_angle_for_segments(&m, th[1], th[2], x).unwrap();
+            assert!((t1_eq2 - t1.rem_euclid(TAU)).abs() < 1e-9, "{t1_eq2} vs {t1}");
+        }
+        assert_eq!(wrist_angle_for_cm_offset(&m, s, h, 5.0), None);
+        assert_eq!(wrist_angle_for_segments(&m, 1.0, 1.0, 5.0), None);
     }
 
     #[test]

@@ -31,4 +31,6 @@ pub mod inverse_dynamics;
 pub mod lagrangian;
 pub mod balance;
 pub mod phases;
+pub mod profiles;
+pub mod synthesis;
 pub mod analysis;

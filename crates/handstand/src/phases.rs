@@ -4,10 +4,11 @@
 //! Criteria (the paper gives none):
 //! - the body's angular speed is `s = max(|omega2|, |omega3|)`, trunk and legs;
 //! - the movement is where `s` reaches `threshold` (default 5 %) of its peak over the trial;
-//! - IP: from the first frame at or above the threshold, step back while `s` keeps falling:
-//!   the last frame of the initial rest (the local minimum of `s` before the movement);
-//! - FP: likewise forward from the last frame at or above the threshold: the handstand
-//!   reached and the motion stopped;
+//! - IP: from the first frame at or above the threshold, step back while `s` keeps falling,
+//!   to the local minimum of `s` before the movement (the last frame of the initial rest);
+//!   IP is the frame after it, the first frame of the movement;
+//! - FP: likewise forward from the last frame at or above the threshold to the minimum
+//!   after the movement; FP is the frame before it, where the handstand is reached;
 //! - GHJF: the frame of the smallest hip angle from IP to FP.
 //!
 //! Stepping back to the minimum makes IP and FP independent of the threshold for presses
@@ -104,14 +105,16 @@ pub fn detect_phases(time_s: &[f64], omega_trunk: &[f64], omega_legs: &[f64], hi
         let threshold = opts.threshold * peak;
         let first = speed.iter().position(|&s| s >= threshold).unwrap_or(0);
         let last = speed.iter().rposition(|&s| s >= threshold).unwrap_or(fp);
-        ip = first;
-        while ip > 0 && speed[ip - 1] < speed[ip] {
-            ip -= 1;
+        let mut rest = first;
+        while rest > 0 && speed[rest - 1] < speed[rest] {
+            rest -= 1;
         }
-        fp = last;
-        while fp + 1 < speed.len() && speed[fp + 1] < speed[fp] {
-            fp += 1;
+        ip = if rest < first { rest + 1 } else { first };
+        let mut rest = last;
+        while rest + 1 < speed.len() && speed[rest + 1] < speed[rest] {
+            rest += 1;
         }
+        fp = if rest > last { rest - 1 } else { last };
     }
     if let Some(t) = opts.ip_time_s {
         ip = nearest_frame(time_s, t, "IP")?;
@@ -161,9 +164,10 @@ mod tests {
     fn finds_events_known_by_construction() {
         let (t, w, h) = press();
         let p = detect_phases(&t, &w, &vec![0.0; t.len()], &h, &PhaseOptions::default()).unwrap();
-        assert_eq!(p, Phases { ip: 32, ghjf: 64, fp: 128 });
+        // Frames 32 (t = 1 s) and 128 (t = 4 s) have zero speed: the movement is 33 to 127.
+        assert_eq!(p, Phases { ip: 33, ghjf: 64, fp: 127 });
         let tm = timing(&t, &p);
-        assert!((tm.total_time_s - 3.0).abs() < 1e-12 && (tm.pct_ip_to_ghjf - 100.0 / 3.0).abs() < 1e-9);
+        assert!((tm.total_time_s - 94.0 / 32.0).abs() < 1e-12 && (tm.pct_ip_to_ghjf - 100.0 * 31.0 / 94.0).abs() < 1e-9);
     }
 
     #[test]

@@ -1,0 +1,213 @@
+//! Simulated presses (the paper's "Computer Simulation", after Dainis 1974): body
+//! configurations and the time between them chosen by the researcher, the torques they
+//! require computed by the model.
+//!
+//! A plan gives key postures (shoulder and hip joint angles at IP, GHJF, FP and optionally
+//! in between) at key times, and a velocity profile. The trunk and leg segment angles
+//! theta2, theta3 of the key postures are joined by that profile, so that with the
+//! constant-velocity profile the trunk and legs turn at constant angular velocity within
+//! each phase, as in the paper. The wrist angle is either solved at every instant from the
+//! paper's Equation 2 so that the CM stays exactly above the wrist (or at a planned
+//! horizontal offset), or given at the keys and joined by the same profile. The result is a
+//! `Trial` of joint coordinates, analysed by the very code that analyses films.
+
+use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions, CutoffChoice, Facing, Trial};
+use crate::balance::{wrist_angle_for_cm_offset, wrist_angle_for_segments};
+use crate::phases::PhaseOptions;
+use crate::posture::{segment_angles_from_joints, Posture};
+use crate::profiles::{Curve, Profile, ProfileError};
+use crate::segments::{BodyModel, Subject};
+use crate::vec2::Vec2;
+use std::f64::consts::PI;
+use std::fmt;
+
+/// One planned body configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KeyPosture {
+    /// From IP, s.
+    pub time_s: f64,
+    pub shoulder_rad: f64,
+    pub hip_rad: f64,
+    /// The wrist angle theta1, used when the wrist is `Given`.
+    pub wrist_rad: Option<f64>,
+    /// Planned horizontal CM offset from the wrist, m (0: exactly above it), when balanced.
+    pub cm_x_m: f64,
+}
+
+impl KeyPosture {
+    pub fn new(time_s: f64, shoulder_rad: f64, hip_rad: f64) -> Self {
+        KeyPosture { time_s, shoulder_rad, hip_rad, wrist_rad: None, cm_x_m: 0.0 }
+    }
+}
+
+/// How the wrist angle is set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WristControl {
+    /// Solved at every instant to keep the CM at the planned offset (0: above the wrist).
+    Balance,
+    /// Given at every key posture and joined by the profile.
+    Given,
+}
+
+/// A simulated press.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PressPlan {
+    /// In time order; the first is IP, the last FP.
+    pub keys: Vec<KeyPosture>,
+    /// Which key is GHJF.
+    pub ghjf: usize,
+    pub profile: Profile,
+    pub wrist: WristControl,
+    /// Time held still in IP before the movement and in FP after it, s.
+    pub rest_before_s: f64,
+    pub rest_after_s: f64,
+    pub sample_rate_hz: f64,
+}
+
+impl PressPlan {
+    /// The paper's simulation: IP, GHJF, FP postures (shoulder, hip; rad), the total time and
+    /// the share of it before GHJF, the constant-velocity profile, balance solved.
+    pub fn three_postures(ip: (f64, f64), ghjf: (f64, f64), fp: (f64, f64), total_time_s: f64, share_before_ghjf: f64) -> Self {
+        PressPlan {
+            keys: vec![
+                KeyPosture::new(0.0, ip.0, ip.1),
+                KeyPosture::new(share_before_ghjf * total_time_s, ghjf.0, ghjf.1),
+                KeyPosture::new(total_time_s, fp.0, fp.1),
+            ],
+            ghjf: 1,
+            profile: Profile::ConstantVelocity { edge_s: 0.5 },
+            wrist: WristControl::Balance,
+            rest_before_s: 0.5,
+            rest_after_s: 0.5,
+            sample_rate_hz: 100.0,
+        }
+    }
+
+    pub fn total_time_s(&self) -> f64 {
+        self.keys.last().map_or(0.0, |k| k.time_s) - self.keys.first().map_or(0.0, |k| k.time_s)
+    }
+
+    /// The same plan with the hip angle at GHJF smaller by `reduction_rad`.
+    pub fn with_ghjf_hip_reduced(&self, reduction_rad: f64) -> Self {
+        let mut p = self.clone();
+        p.keys[p.ghjf].hip_rad -= reduction_rad;
+        p
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SynthesisError {
+    /// Fewer than three keys, GHJF first or last, or key times not increasing.
+    BadKeys(String),
+    /// Frame rate or rest times not positive and finite.
+    BadTiming(String),
+    /// The wrist is `Given` but key `key` has no wrist angle.
+    MissingWrist { key: usize },
+    /// No wrist angle with the hands below the shoulders puts the CM where planned.
+    Unbalanceable { key: Option<usize>, time_s: f64 },
+    Profile(ProfileError),
+    Analysis(AnalysisError),
+}
+
+impl fmt::Display for SynthesisError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SynthesisError::BadKeys(m) | SynthesisError::BadTiming(m) => f.write_str(m),
+            SynthesisError::MissingWrist { key } => write!(f, "key posture {key} has no wrist angle, which a plan with a given wrist needs"),
+            SynthesisError::Unbalanceable { key: Some(k), time_s } => write!(
+                f,
+                "key posture {k} (t = {time_s:.3} s) cannot be balanced: no wrist angle with the arms above the hands puts the CM at the planned place over the wrist"
+            ),
+            SynthesisError::Unbalanceable { key: None, time_s } => {
+                write!(f, "at t = {time_s:.3} s the planned postures cannot be balanced over the wrist with the arms above the hands")
+            }
+            SynthesisError::Profile(e) => write!(f, "{e}"),
+            SynthesisError::Analysis(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for SynthesisError {}
+
+/// A synthesized press and the times (s, in the trial's clock) of its phase events.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SynthesizedPress {
+    pub trial: Trial,
+    pub ip_time_s: f64,
+    pub ghjf_time_s: f64,
+    pub fp_time_s: f64,
+}
+
+fn check_plan(plan: &PressPlan) -> Result<(), SynthesisError> {
+    let n = plan.keys.len();
+    if n < 3 || plan.ghjf == 0 || plan.ghjf >= n - 1 {
+        return Err(SynthesisError::BadKeys(format!("a plan needs IP, GHJF and FP with GHJF strictly between them ({n} keys, GHJF at {})", plan.ghjf)));
+    }
+    if let Some(k) = plan.keys.windows(2).position(|w| !(w[1].time_s > w[0].time_s)) {
+        return Err(SynthesisError::BadKeys(format!("key times must increase: key {} at {} s is not after key {k} at {} s", k + 1, plan.keys[k + 1].time_s, plan.keys[k].time_s)));
+    }
+    let finite = |x: f64| x.is_finite() && x >= 0.0;
+    if !(plan.sample_rate_hz.is_finite() && plan.sample_rate_hz > 0.0) || !finite(plan.rest_before_s) || !finite(plan.rest_after_s) {
+        return Err(SynthesisError::BadTiming("the sample rate must be positive and the rest times zero or more".into()));
+    }
+    Ok(())
+}
+
+/// Builds the press of a plan for a body model.
+pub fn synthesize(model: &BodyModel, plan: &PressPlan) -> Result<SynthesizedPress, SynthesisError> {
+    check_plan(plan)?;
+    let t0 = plan.keys[0].time_s;
+    let knots: Vec<f64> = plan.keys.iter().map(|k| k.time_s - t0).collect();
+    // Segment angles of each key posture, continuous through the plan.
+    let mut key_theta = Vec::with_capacity(plan.keys.len());
+    for (i, k) in plan.keys.iter().enumerate() {
+        let theta1 = match plan.wrist {
+            WristControl::Given => k.wrist_rad.ok_or(SynthesisError::MissingWrist { key: i })?,
+            WristControl::Balance => wrist_angle_for_cm_offset(model, k.shoulder_rad, k.hip_rad, k.cm_x_m)
+                .filter(|t| t.sin() > 0.0)
+                .ok_or(SynthesisError::Unbalanceable { key: Some(i), time_s: knots[i] })?,
+        };
+        key_theta.push(segment_angles_from_joints(theta1, k.shoulder_rad, k.hip_rad));
+    }
+    let curve = |values: Vec<f64>| Curve::new(plan.profile, &knots, &values).map_err(SynthesisError::Profile);
+    let theta_curves: Vec<Curve> = (0..3).map(|i| curve(key_theta.iter().map(|t| t[i]).collect())).collect::<Result<_, _>>()?;
+    let cm_x = curve(plan.keys.iter().map(|k| k.cm_x_m).collect())?;
+
+    let duration = plan.rest_before_s + knots[knots.len() - 1] + plan.rest_after_s;
+    let frames = (duration * plan.sample_rate_hz).round() as usize + 1;
+    let lengths = model.links.map(|l| l.length_m);
+    let mut trial = Trial { time_s: Vec::with_capacity(frames), postures: Vec::with_capacity(frames) };
+    for f in 0..frames {
+        let t = f as f64 / plan.sample_rate_hz;
+        let tp = t - plan.rest_before_s;
+        let (theta2, theta3) = (theta_curves[1].eval(tp).0, theta_curves[2].eval(tp).0);
+        let theta1 = match plan.wrist {
+            WristControl::Given => theta_curves[0].eval(tp).0,
+            WristControl::Balance => wrist_angle_for_segments(model, theta2, theta3, cm_x.eval(tp).0).ok_or(SynthesisError::Unbalanceable { key: None, time_s: tp })?,
+        };
+        trial.time_s.push(t);
+        trial.postures.push(Posture::from_angles(Vec2::ZERO, [theta1, theta2, theta3], lengths));
+    }
+    let at = |k: usize| plan.rest_before_s + knots[k];
+    Ok(SynthesizedPress { trial, ip_time_s: at(0), ghjf_time_s: at(plan.ghjf), fp_time_s: at(knots.len() - 1) })
+}
+
+/// Synthesizes a press for `subject` with link lengths `lengths_m` and analyses it like a
+/// film, without filtering (the coordinates are exact), with its phases at the planned keys.
+pub fn simulate(subject: &Subject, lengths_m: [f64; 3], plan: &PressPlan) -> Result<Analysis, SynthesisError> {
+    let mut subject = subject.clone();
+    let model = subject.body_model(lengths_m).map_err(|e| SynthesisError::Analysis(AnalysisError::Segment(e)))?;
+    for (o, l) in subject.overrides.iter_mut().zip(model.links) {
+        o.length_m = Some(l.length_m);
+    }
+    let press = synthesize(&model, plan)?;
+    let opts = AnalysisOptions {
+        cutoff: CutoffChoice::None,
+        facing: Facing::PositiveX,
+        phases: PhaseOptions { ip_time_s: Some(press.ip_time_s), ghjf_time_s: Some(press.ghjf_time_s), fp_time_s: Some(press.fp_time_s), ..Default::default() },
+    };
+    analyze(&press.trial, &subject, &opts).map_err(SynthesisError::Analysis)
+}
+
+/// The shoulder and hip joint angles of a straight handstand, rad.
+pub const HANDSTAND: (f64, f64) = (PI, PI);

@@ -1,0 +1,128 @@
+//! Simulated presses reproduce their plans, and the analysis of a press recovers what was
+//! built into it.
+
+use handstand::analysis::{analyze, AnalysisOptions, CutoffChoice, Facing};
+use handstand::profiles::Profile;
+use handstand::segments::{dempster, Subject};
+use handstand::synthesis::{simulate, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl};
+
+const LENGTHS: [f64; 3] = [0.60, 0.52, 0.90];
+
+fn subject() -> Subject {
+    Subject::new(65.0, dempster())
+}
+
+/// An L-support to handstand press like subject 1's (6 s, 37 % before GHJF), with the
+/// postures MODEL.md §1 describes: at GHJF the hips are above the shoulders (S 140°) and the
+/// legs folded (H 35°).
+fn plan() -> PressPlan {
+    let d = f64::to_radians;
+    PressPlan::three_postures((d(10.0), d(90.0)), (d(140.0), d(35.0)), (d(180.0), d(180.0)), 6.0, 0.37)
+}
+
+#[test]
+fn synthesis_reproduces_its_plan() {
+    for profile in [Profile::ConstantVelocity { edge_s: 0.5 }, Profile::MinimumJerk] {
+        let p = PressPlan { profile, ..plan() };
+        let a = simulate(&subject(), LENGTHS, &p).unwrap();
+        // Timing: 100 Hz and key times on the sample grid, so the events are exact frames.
+        assert!((a.timing.total_time_s - 6.0).abs() < 1e-9);
+        assert!((a.timing.pct_ip_to_ghjf - 37.0).abs() < 1e-6);
+        for (k, key) in [a.phases.ip, a.phases.ghjf, a.phases.fp].into_iter().zip(&p.keys) {
+            let f = &a.frames[k];
+            assert!((f.shoulder_angle_rad - key.shoulder_rad).abs() < 1e-9, "{profile:?}: S at {k}");
+            assert!((f.hip_angle_rad - key.hip_rad).abs() < 1e-9, "{profile:?}: H at {k}");
+        }
+        // Balance solved at every instant: the CM is above the wrist to rounding.
+        let worst = a.frames.iter().map(|f| f.cm.x.abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-9, "{worst}");
+        assert!(a.frames.iter().all(|f| f.cm.y > 0.0));
+    }
+}
+
+#[test]
+fn constant_velocity_is_constant_in_the_middle_of_each_phase() {
+    let a = simulate(&subject(), LENGTHS, &plan()).unwrap();
+    // Edges are 0.5 s wide (0.25 s either side of GHJF, 0.5 s at IP and FP): the middle
+    // 40 % of each phase is plateau, where central differences of a linear angle are exact
+    // to rounding (1e-9 rad/s).
+    for (from, to) in [(a.phases.ip, a.phases.ghjf), (a.phases.ghjf, a.phases.fp)] {
+        let len = to - from;
+        let mid = &a.frames[from + 3 * len / 10..to - 3 * len / 10];
+        for i in 1..3 {
+            let w0 = mid[0].omega_rad_s[i];
+            assert!(w0.abs() > 0.1, "the segment should be turning");
+            assert!(mid.iter().all(|f| (f.omega_rad_s[i] - w0).abs() < 1e-9), "omega{} varies in the middle of a phase", i + 1);
+        }
+    }
+    // And it must differ between the two phases (the trunk slows after GHJF here).
+    let w = |k: usize| a.frames[k].omega_rad_s[1];
+    assert!((w(a.phases.ip + 100) - w(a.phases.fp - 100)).abs() > 0.01);
+}
+
+#[test]
+fn analysis_of_simulated_coordinates_matches_the_simulation() {
+    // Feeding the simulated coordinates to analyze without filtering gives the simulation's
+    // numbers: one code path for film and simulation. Phases are found automatically here.
+    let p = plan();
+    let model = subject().body_model(LENGTHS).unwrap();
+    let press = synthesize(&model, &p).unwrap();
+    let sim = simulate(&subject(), LENGTHS, &p).unwrap();
+    let opts = AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() };
+    let a = analyze(&press.trial, &subject(), &opts).unwrap();
+    assert!(!a.mirrored);
+    for (x, y) in a.frames.iter().zip(&sim.frames) {
+        for j in 0..3 {
+            assert!((x.loads[j].torque_nm - y.loads[j].torque_nm).abs() < 1e-9);
+        }
+        assert!((x.shoulder_pct_planche - y.shoulder_pct_planche).abs() < 1e-9);
+    }
+    // Rest of 0.5 s at 100 Hz before and after: IP at frame 50, FP at frame 650, found by the
+    // speed criterion exactly (the speed is 0 at rest and rises from the first moving frame).
+    assert_eq!((a.phases.ip, a.phases.fp), (50, 650));
+    assert_eq!(a.phases.ghjf, sim.phases.ghjf);
+}
+
+#[test]
+fn mirrored_data_is_detected_and_gives_the_same_torques() {
+    let model = subject().body_model(LENGTHS).unwrap();
+    let mut press = synthesize(&model, &plan()).unwrap();
+    let direct = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() }).unwrap();
+    press.trial.postures.iter_mut().for_each(|p| *p = p.mirrored());
+    let a = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() }).unwrap();
+    assert!(a.mirrored && a.warnings.iter().any(|w| w.contains("mirrored")));
+    for (x, y) in a.frames.iter().zip(&direct.frames) {
+        assert!((x.loads[1].torque_nm - y.loads[1].torque_nm).abs() < 1e-9);
+    }
+    let forced = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, facing: Facing::PositiveX, ..Default::default() }).unwrap();
+    assert!(!forced.mirrored);
+}
+
+#[test]
+fn the_press_shows_the_papers_torque_shape() {
+    // Parabolic: rises, peaks before GHJF, falls to about zero at FP (MODEL.md §1).
+    let a = simulate(&subject(), LENGTHS, &plan()).unwrap();
+    let peak = a.shoulder_peak();
+    assert!(peak.pct_planche > 0.0, "flexor effort is positive % of planche");
+    assert!(peak.frame < a.phases.ghjf, "peak at frame {} after GHJF {}", peak.frame, a.phases.ghjf);
+    assert!(a.frames[a.phases.fp].shoulder_pct_planche.abs() < 5.0);
+}
+
+#[test]
+fn bad_plans_are_errors() {
+    let mut p = plan();
+    p.keys[1].time_s = 7.0;
+    assert!(matches!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::BadKeys(_))));
+    let mut p = plan();
+    p.wrist = WristControl::Given;
+    assert_eq!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::MissingWrist { key: 0 }));
+    // Legs straight down below a horizontal trunk and arms: the CM lies below shoulder
+    // height far behind the wrist, beyond reach of any wrist angle.
+    let mut p = plan();
+    p.keys.insert(1, KeyPosture { cm_x_m: 0.9, ..KeyPosture::new(1.0, 1.5, 1.5) });
+    p.ghjf = 2;
+    assert!(matches!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::Unbalanceable { key: Some(1), .. })));
+    let mut p = plan();
+    p.sample_rate_hz = 0.0;
+    assert!(matches!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::BadTiming(_))));
+}
