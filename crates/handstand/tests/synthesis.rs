@@ -2,6 +2,7 @@
 //! built into it.
 
 use handstand::analysis::{analyze, AnalysisOptions, CutoffChoice, Facing};
+use handstand::phases::PhaseOptions;
 use handstand::profiles::Profile;
 use handstand::segments::{dempster, Subject};
 use handstand::synthesis::{simulate, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl};
@@ -80,7 +81,10 @@ fn analysis_of_simulated_coordinates_matches_the_simulation() {
     // Rest of 0.5 s at 100 Hz before and after: IP at frame 50, FP at frame 650, found by the
     // speed criterion exactly (the speed is 0 at rest and rises from the first moving frame).
     assert_eq!((a.phases.ip, a.phases.fp), (50, 650));
-    assert_eq!(a.phases.ghjf, sim.phases.ghjf);
+    // The smallest hip angle lies where omega2 = omega3, inside the 0.5 s velocity edge
+    // centred on the planned GHJF, and is no larger than the planned one.
+    assert!(a.phases.ghjf.abs_diff(sim.phases.ghjf) <= 25, "{} vs {}", a.phases.ghjf, sim.phases.ghjf);
+    assert!(a.frames[a.phases.ghjf].hip_angle_rad <= sim.frames[sim.phases.ghjf].hip_angle_rad);
 }
 
 #[test]
@@ -94,8 +98,12 @@ fn mirrored_data_is_detected_and_gives_the_same_torques() {
     for (x, y) in a.frames.iter().zip(&direct.frames) {
         assert!((x.loads[1].torque_nm - y.loads[1].torque_nm).abs() < 1e-9);
     }
-    let forced = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, facing: Facing::PositiveX, ..Default::default() }).unwrap();
+    // Forcing +x keeps the data as it is; its joint angles then run the wrong way, so the
+    // phases must be given.
+    let phases = PhaseOptions { ip_time_s: Some(0.5), ghjf_time_s: Some(2.72), fp_time_s: Some(6.5), ..Default::default() };
+    let forced = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, facing: Facing::PositiveX, phases }).unwrap();
     assert!(!forced.mirrored);
+    assert!((forced.frames[100].posture.hip.x + a.frames[100].posture.hip.x).abs() < 1e-12);
 }
 
 #[test]
