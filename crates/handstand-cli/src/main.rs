@@ -1,6 +1,8 @@
 //! `handstand`: the command-line shell over the handstand libraries.
 
 mod analyze_cmd;
+mod example_presses;
+mod make_examples_cmd;
 mod failure;
 mod text_summary;
 
@@ -19,13 +21,17 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Analyse a digitized press: joint forces and torques, balance, phases.
     Analyze(analyze_cmd::AnalyzeArgs),
+    /// Regenerate the SYNTHETIC example presses in examples/ (made by the model, not measured).
+    MakeExamples(make_examples_cmd::MakeExamplesArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: Result<(), Failure> = match cli.command {
         Command::Analyze(args) => analyze_cmd::run(&args),
+        Command::MakeExamples(args) => make_examples_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,5 +5,6 @@ pub mod error;
 pub mod trial_csv;
 pub mod subject_toml;
 pub mod output;
+pub mod plan_toml;
 
 pub use error::InputError;

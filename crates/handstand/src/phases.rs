@@ -3,12 +3,15 @@
 //!
 //! Criteria (the paper gives none):
 //! - the body's angular speed is `s = max(|omega2|, |omega3|)`, trunk and legs;
-//! - the movement is where `s` reaches `threshold` (default 5 %) of its peak over the trial;
-//! - IP: from the first frame at or above the threshold, step back while `s` keeps falling,
-//!   to the local minimum of `s` before the movement (the last frame of the initial rest);
-//!   IP is the frame after it, the first frame of the movement;
-//! - FP: likewise forward from the last frame at or above the threshold to the minimum
-//!   after the movement; FP is the frame before it, where the handstand is reached;
+//! - the movement is where `s` reaches `threshold` (default 5 %) of its peak over the trial
+//!   and stays there for at least `MIN_MOVING_S` (0.25 s): digitizing noise in a rest
+//!   position (and the filter's edge effects) makes brief bumps of speed, a press does not;
+//! - IP: from the first frame of that movement, step back while `s` is above a third of the
+//!   threshold, and then while it keeps falling, to the local minimum of `s` before the
+//!   movement (the last frame of the initial rest); IP is the frame after it, the first
+//!   frame of the movement;
+//! - FP: likewise forward from the last frame of the movement to the minimum after it; FP is
+//!   the frame before it, where the handstand is reached;
 //! - GHJF: the frame of the smallest hip angle from IP to FP.
 //!
 //! Stepping back to the minimum makes IP and FP independent of the threshold for presses
@@ -88,6 +91,32 @@ fn nearest_frame(time_s: &[f64], t: f64, event: &'static str) -> Result<usize, P
     })
 }
 
+/// Shortest run above the threshold that counts as movement, s.
+pub const MIN_MOVING_S: f64 = 0.25;
+
+/// First and last frame of the runs of `speed >= threshold` lasting at least `MIN_MOVING_S`
+/// (the longest run if none lasts that long).
+fn sustained_motion(time_s: &[f64], speed: &[f64], threshold: f64) -> (usize, usize) {
+    let mut runs = Vec::new();
+    let mut k = 0;
+    while k < speed.len() {
+        if speed[k] < threshold {
+            k += 1;
+            continue;
+        }
+        let start = k;
+        while k < speed.len() && speed[k] >= threshold {
+            k += 1;
+        }
+        runs.push((start, k - 1));
+    }
+    let long: Vec<_> = runs.iter().filter(|(a, b)| time_s[*b] - time_s[*a] >= MIN_MOVING_S).collect();
+    match (long.first(), long.last()) {
+        (Some(f), Some(l)) => (f.0, l.1),
+        _ => runs.iter().copied().max_by_key(|(a, b)| b - a).unwrap_or((0, speed.len() - 1)),
+    }
+}
+
 /// Finds IP, GHJF and FP. `omega_trunk` and `omega_legs` are omega2 and omega3 (rad/s),
 /// `hip_angle` the hip joint angle (any unit), all one entry per frame.
 pub fn detect_phases(time_s: &[f64], omega_trunk: &[f64], omega_legs: &[f64], hip_angle: &[f64], opts: &PhaseOptions) -> Result<Phases, PhaseError> {
@@ -103,14 +132,20 @@ pub fn detect_phases(time_s: &[f64], omega_trunk: &[f64], omega_legs: &[f64], hi
             return Err(PhaseError::NoMovement { peak_rad_s: if peak.is_finite() { peak } else { 0.0 } });
         }
         let threshold = opts.threshold * peak;
-        let first = speed.iter().position(|&s| s >= threshold).unwrap_or(0);
-        let last = speed.iter().rposition(|&s| s >= threshold).unwrap_or(fp);
+        let (first, last) = sustained_motion(time_s, &speed, threshold);
+        let low = threshold / 3.0;
         let mut rest = first;
+        while rest > 0 && speed[rest - 1] >= low {
+            rest -= 1;
+        }
         while rest > 0 && speed[rest - 1] < speed[rest] {
             rest -= 1;
         }
         ip = if rest < first { rest + 1 } else { first };
         let mut rest = last;
+        while rest + 1 < speed.len() && speed[rest + 1] >= low {
+            rest += 1;
+        }
         while rest + 1 < speed.len() && speed[rest + 1] < speed[rest] {
             rest += 1;
         }

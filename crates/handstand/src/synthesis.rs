@@ -211,3 +211,33 @@ pub fn simulate(subject: &Subject, lengths_m: [f64; 3], plan: &PressPlan) -> Res
 
 /// The shoulder and hip joint angles of a straight handstand, rad.
 pub const HANDSTAND: (f64, f64) = (PI, PI);
+
+/// Presses that end with the shoulder and hip both at least this open (rad, 165°) reached
+/// the handstand.
+pub const COMPLETED_ANGLE_RAD: f64 = 165.0 * PI / 180.0;
+
+/// Share of the time after GHJF that a simulation gives a press that did not complete: the
+/// paper's completed simulations spent 63-67 % of the press there.
+pub const SHARE_AFTER_GHJF_IF_INCOMPLETE: f64 = 0.65;
+
+/// The paper's per-gymnast simulation: a smooth press through the film's postures at IP,
+/// GHJF and FP with the film's timing, constant-velocity profile, balance solved. A press
+/// that did not reach the handstand is simulated to a straight handstand instead, keeping
+/// the film's time to GHJF and giving the rest `SHARE_AFTER_GHJF_IF_INCOMPLETE` of the total
+/// (as the paper's fifth simulation "deviated thereafter to allow completion").
+/// Returns the plan and whether the film completed.
+pub fn plan_like(film: &Analysis, sample_rate_hz: f64) -> (PressPlan, bool) {
+    let at = |k: usize| (film.frames[k].shoulder_angle_rad, film.frames[k].hip_angle_rad);
+    let fp = at(film.phases.fp);
+    let completed = fp.0 >= COMPLETED_ANGLE_RAD && fp.1 >= COMPLETED_ANGLE_RAD;
+    let t = |k: usize| film.frames[k].time_s;
+    let before = t(film.phases.ghjf) - t(film.phases.ip);
+    let (total, fp_target) = if completed {
+        (film.timing.total_time_s, fp)
+    } else {
+        (before / (1.0 - SHARE_AFTER_GHJF_IF_INCOMPLETE), HANDSTAND)
+    };
+    let mut plan = PressPlan::three_postures(at(film.phases.ip), at(film.phases.ghjf), fp_target, total, before / total);
+    plan.sample_rate_hz = sample_rate_hz;
+    (plan, completed)
+}
