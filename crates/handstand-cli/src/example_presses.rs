@@ -61,8 +61,8 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (12.0, 88.0),
         ghjf_deg: (140.0, 38.0),
         fp_deg: (178.0, 178.0),
-        before_ghjf: &[(0.30, 0.36, 0.30), (0.65, 0.72, 0.70)],
-        after_ghjf: &[(0.30, 0.24, 0.30), (0.62, 0.62, 0.68)],
+        before_ghjf: &[(0.35, 0.22, 0.20), (0.70, 0.62, 0.60)],
+        after_ghjf: &[(0.35, 0.40, 0.22), (0.70, 0.78, 0.55)],
         cm_behind_m: -0.025,
         cm_front_m: 0.02,
         seed: 1,
@@ -77,8 +77,8 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (8.0, 95.0),
         ghjf_deg: (135.0, 45.0),
         fp_deg: (177.0, 176.0),
-        before_ghjf: &[(0.35, 0.32, 0.36), (0.70, 0.74, 0.70)],
-        after_ghjf: &[(0.25, 0.29, 0.23), (0.55, 0.59, 0.61), (0.80, 0.79, 0.84)],
+        before_ghjf: &[(0.35, 0.18, 0.22), (0.70, 0.60, 0.55)],
+        after_ghjf: &[(0.25, 0.33, 0.15), (0.55, 0.62, 0.38), (0.80, 0.86, 0.62)],
         cm_behind_m: -0.03,
         cm_front_m: 0.025,
         seed: 2,
@@ -93,8 +93,8 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (15.0, 85.0),
         ghjf_deg: (145.0, 30.0),
         fp_deg: (179.0, 179.0),
-        before_ghjf: &[(0.50, 0.52, 0.50)],
-        after_ghjf: &[(0.50, 0.48, 0.52)],
+        before_ghjf: &[(0.50, 0.40, 0.38)],
+        after_ghjf: &[(0.60, 0.66, 0.45)],
         cm_behind_m: -0.015,
         cm_front_m: 0.012,
         seed: 3,
@@ -109,8 +109,8 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (10.0, 92.0),
         ghjf_deg: (130.0, 48.0),
         fp_deg: (176.0, 177.0),
-        before_ghjf: &[(0.30, 0.38, 0.27), (0.60, 0.63, 0.70)],
-        after_ghjf: &[(0.20, 0.14, 0.27), (0.45, 0.52, 0.42), (0.70, 0.66, 0.80)],
+        before_ghjf: &[(0.30, 0.12, 0.18), (0.60, 0.55, 0.42)],
+        after_ghjf: &[(0.20, 0.30, 0.08), (0.45, 0.48, 0.32), (0.75, 0.86, 0.48)],
         cm_behind_m: -0.035,
         cm_front_m: 0.03,
         seed: 4,
@@ -146,15 +146,37 @@ impl ExampleGymnast {
     pub fn plan(&self) -> PressPlan {
         let d = f64::to_radians;
         let t_ghjf = self.total_time_s * self.pct_ip_to_ghjf / 100.0;
-        let key = |t: f64, s: f64, h: f64, cm: f64| KeyPosture { cm_x_m: cm, ..KeyPosture::new(t, d(s), d(h)) };
-        let between = |t0: f64, t1: f64, a: (f64, f64), b: (f64, f64), cm: f64, v: &(f64, f64, f64)| {
-            key(t0 + v.0 * (t1 - t0), a.0 + v.1 * (b.0 - a.0), a.1 + v.2 * (b.1 - a.1), cm)
+        let key = |t: f64, s: f64, h: f64, cm: f64| KeyPosture {
+            cm_x_m: cm,
+            ..KeyPosture::new(t, d(s), d(h))
         };
+        let between =
+            |t0: f64, t1: f64, a: (f64, f64), b: (f64, f64), cm: f64, v: &(f64, f64, f64)| {
+                key(
+                    t0 + v.0 * (t1 - t0),
+                    a.0 + v.1 * (b.0 - a.0),
+                    a.1 + v.2 * (b.1 - a.1),
+                    cm,
+                )
+            };
         let mut keys = vec![key(0.0, self.ip_deg.0, self.ip_deg.1, 0.0)];
-        keys.extend(self.before_ghjf.iter().map(|v| between(0.0, t_ghjf, self.ip_deg, self.ghjf_deg, self.cm_behind_m, v)));
+        keys.extend(
+            self.before_ghjf
+                .iter()
+                .map(|v| between(0.0, t_ghjf, self.ip_deg, self.ghjf_deg, self.cm_behind_m, v)),
+        );
         let ghjf = keys.len();
         keys.push(key(t_ghjf, self.ghjf_deg.0, self.ghjf_deg.1, 0.0));
-        keys.extend(self.after_ghjf.iter().map(|v| between(t_ghjf, self.total_time_s, self.ghjf_deg, self.fp_deg, self.cm_front_m, v)));
+        keys.extend(self.after_ghjf.iter().map(|v| {
+            between(
+                t_ghjf,
+                self.total_time_s,
+                self.ghjf_deg,
+                self.fp_deg,
+                self.cm_front_m,
+                v,
+            )
+        }));
         keys.push(key(self.total_time_s, self.fp_deg.0, self.fp_deg.1, 0.005));
         PressPlan {
             keys,
@@ -169,13 +191,18 @@ impl ExampleGymnast {
 
     /// The digitized press: the exact synthetic coordinates plus noise.
     pub fn trial(&self) -> Result<Trial, String> {
-        let model = self.subject().body_model(self.lengths_m).map_err(|e| e.to_string())?;
-        let mut trial = synthesize(&model, &self.plan()).map_err(|e| format!("{}: {e}", self.id))?.trial;
+        let model = self
+            .subject()
+            .body_model(self.lengths_m)
+            .map_err(|e| e.to_string())?;
+        let mut trial = synthesize(&model, &self.plan())
+            .map_err(|e| format!("{}: {e}", self.id))?
+            .trial;
         let mut rng = SplitMix64(self.seed);
         for p in &mut trial.postures {
             let mut j = p.joints();
             for v in &mut j {
-                *v = *v + Vec2::new(rng.gaussian(), rng.gaussian()) * DIGITIZING_NOISE_M;
+                *v += Vec2::new(rng.gaussian(), rng.gaussian()) * DIGITIZING_NOISE_M;
             }
             *p = handstand::posture::Posture::from_joints(j);
         }

@@ -1,9 +1,12 @@
 //! `handstand`: the command-line shell over the handstand libraries.
 
 mod analyze_cmd;
+mod embedded;
 mod example_presses;
-mod make_examples_cmd;
 mod failure;
+mod make_examples_cmd;
+mod simulate_cmd;
+mod study_cmd;
 mod text_summary;
 
 use clap::{Parser, Subcommand};
@@ -21,8 +24,13 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the paper's whole study (the main job): analysis, smooth simulation and deeper-pike
+    /// variants of every press; Tables 1 and 2, Figures 2-8, the findings, an HTML report.
+    Study(study_cmd::StudyArgs),
     /// Analyse a digitized press: joint forces and torques, balance, phases.
     Analyze(analyze_cmd::AnalyzeArgs),
+    /// Simulate a smooth press from a plan, or like a digitized press, and deeper-pike variants.
+    Simulate(simulate_cmd::SimulateArgs),
     /// Regenerate the SYNTHETIC example presses in examples/ (made by the model, not measured).
     MakeExamples(make_examples_cmd::MakeExamplesArgs),
 }
@@ -30,7 +38,9 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result: Result<(), Failure> = match cli.command {
+        Command::Study(args) => study_cmd::run(&args),
         Command::Analyze(args) => analyze_cmd::run(&args),
+        Command::Simulate(args) => simulate_cmd::run(&args),
         Command::MakeExamples(args) => make_examples_cmd::run(&args),
     };
     match result {

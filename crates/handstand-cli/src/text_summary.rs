@@ -6,12 +6,20 @@ use std::path::Path;
 
 pub fn print_summary(a: &Analysis, s: &Value, out: &Path) {
     let input = s["input"].as_str().unwrap_or("");
-    let tag = if s["synthetic"].as_bool() == Some(true) { "  [SYNTHETIC press, not a measurement]" } else { "" };
+    let tag = if s["synthetic"].as_bool() == Some(true) {
+        "  [SYNTHETIC press, not a measurement]"
+    } else {
+        ""
+    };
     println!("{input}{tag}");
     let cutoff = match a.cutoff {
         CutoffUsed::None => "no filtering".to_string(),
         CutoffUsed::Hz(hz) => format!("{hz} Hz low-pass"),
-        CutoffUsed::PerCoordinate(c) => format!("residual-analysis cutoffs {:.1}-{:.1} Hz", c.iter().cloned().fold(f64::MAX, f64::min), c.iter().cloned().fold(0.0, f64::max)),
+        CutoffUsed::PerCoordinate(c) => format!(
+            "residual-analysis cutoffs {:.1}-{:.1} Hz",
+            c.iter().cloned().fold(f64::MAX, f64::min),
+            c.iter().cloned().fold(0.0, f64::max)
+        ),
     };
     println!(
         "  {} frames at {:.1} Hz, {cutoff}; body mass {:.1} kg, {} table{}",
@@ -19,24 +27,37 @@ pub fn print_summary(a: &Analysis, s: &Value, out: &Path) {
         a.sample_rate_hz,
         a.model.total_mass_kg(),
         a.table_name,
-        if a.mirrored { "; mirrored (gymnast faced -x)" } else { "" }
+        if a.mirrored {
+            "; mirrored (gymnast faced -x)"
+        } else {
+            ""
+        }
     );
     let t = |k: usize| a.frames[k].time_s;
-    println!("  phases   IP {:.3} s   GHJF {:.3} s   FP {:.3} s", t(a.phases.ip), t(a.phases.ghjf), t(a.phases.fp));
+    println!(
+        "  phases   IP {:.3} s   GHJF {:.3} s   FP {:.3} s",
+        t(a.phases.ip),
+        t(a.phases.ghjf),
+        t(a.phases.fp)
+    );
     println!(
         "  timing   total {:.2} s: {:.0} % IP to GHJF, {:.0} % GHJF to FP",
         a.timing.total_time_s, a.timing.pct_ip_to_ghjf, a.timing.pct_ghjf_to_fp
     );
-    println!("  {:<22}{:>8}{:>8}{:>8}", "angles (deg)", "IP", "GHJF", "FP");
-    let rows: [(&str, fn(&handstand::analysis::PhasePosture) -> f64); 4] = [
-        ("wrist (theta1)", |p| p.wrist_angle_rad),
-        ("shoulder", |p| p.shoulder_angle_rad),
-        ("hip", |p| p.hip_angle_rad),
-        ("CM position", |p| p.cm_angle_rad),
-    ];
-    for (name, get) in rows {
-        let v = [a.phases.ip, a.phases.ghjf, a.phases.fp].map(|k| get(&a.phase_posture(k)).to_degrees());
-        println!("    {:<20}{:>8.1}{:>8.1}{:>8.1}", name, v[0], v[1], v[2]);
+    println!(
+        "  {:<22}{:>8}{:>8}{:>8}",
+        "angles (deg)", "IP", "GHJF", "FP"
+    );
+    let events = a.phase_frames().map(|(_, k)| a.phase_posture(k).rows());
+    for r in 0..4 {
+        let name = events[0][r].0;
+        println!(
+            "    {:<20}{:>8.1}{:>8.1}{:>8.1}",
+            name,
+            events[0][r].1.to_degrees(),
+            events[1][r].1.to_degrees(),
+            events[2][r].1.to_degrees()
+        );
     }
     let peak = a.shoulder_peak();
     println!(
@@ -58,5 +79,9 @@ pub fn print_summary(a: &Analysis, s: &Value, out: &Path) {
             println!("  warning: {}", w.as_str().unwrap_or(""));
         }
     }
-    println!("  wrote {} and {}", out.join("timeseries.csv").display(), out.join("summary.json").display());
+    println!(
+        "  wrote {} and {}",
+        out.join("timeseries.csv").display(),
+        out.join("summary.json").display()
+    );
 }

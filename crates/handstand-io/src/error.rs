@@ -16,7 +16,13 @@ pub struct InputError {
 
 impl InputError {
     pub fn new(file: &Path, message: impl Into<String>) -> Self {
-        InputError { file: file.to_path_buf(), line: None, column: None, key: None, message: message.into() }
+        InputError {
+            file: file.to_path_buf(),
+            line: None,
+            column: None,
+            key: None,
+            message: message.into(),
+        }
     }
 
     pub fn at_line(mut self, line: usize) -> Self {

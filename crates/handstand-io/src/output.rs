@@ -8,12 +8,43 @@ use std::io::{self, Write};
 
 /// The columns of `timeseries.csv`, in order.
 pub const TIMESERIES_COLUMNS: [&str; 37] = [
-    "time_s", "wrist_x_m", "wrist_y_m", "shoulder_x_m", "shoulder_y_m", "hip_x_m", "hip_y_m", "ankle_x_m", "ankle_y_m",
-    "theta1_deg", "theta2_deg", "theta3_deg", "shoulder_angle_deg", "hip_angle_deg",
-    "omega1_rad_s", "omega2_rad_s", "omega3_rad_s", "alpha1_rad_s2", "alpha2_rad_s2", "alpha3_rad_s2",
-    "cm_x_m", "cm_y_m", "cm_angle_deg",
-    "F_wrist_x_N", "F_wrist_y_N", "T_wrist_Nm", "F_shoulder_x_N", "F_shoulder_y_N", "T_shoulder_Nm", "F_hip_x_N", "F_hip_y_N", "T_hip_Nm",
-    "T_shoulder_pct_planche", "balance_theta1_deg", "wrist_correction_deg", "phase", "T_wrist_pct_body_weight_m",
+    "time_s",
+    "wrist_x_m",
+    "wrist_y_m",
+    "shoulder_x_m",
+    "shoulder_y_m",
+    "hip_x_m",
+    "hip_y_m",
+    "ankle_x_m",
+    "ankle_y_m",
+    "theta1_deg",
+    "theta2_deg",
+    "theta3_deg",
+    "shoulder_angle_deg",
+    "hip_angle_deg",
+    "omega1_rad_s",
+    "omega2_rad_s",
+    "omega3_rad_s",
+    "alpha1_rad_s2",
+    "alpha2_rad_s2",
+    "alpha3_rad_s2",
+    "cm_x_m",
+    "cm_y_m",
+    "cm_angle_deg",
+    "F_wrist_x_N",
+    "F_wrist_y_N",
+    "T_wrist_Nm",
+    "F_shoulder_x_N",
+    "F_shoulder_y_N",
+    "T_shoulder_Nm",
+    "F_hip_x_N",
+    "F_hip_y_N",
+    "T_hip_Nm",
+    "T_shoulder_pct_planche",
+    "balance_theta1_deg",
+    "wrist_correction_deg",
+    "phase",
+    "T_wrist_pct_body_weight_m",
 ];
 
 /// Writes `timeseries.csv` to `w`. Numbers are written in the shortest form that reads back
@@ -121,10 +152,28 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Value {
     let cutoff = match a.cutoff {
         CutoffUsed::None => Value::Null,
         CutoffUsed::Hz(hz) => json!(hz),
-        CutoffUsed::PerCoordinate(c) => Value::Object(COORDINATE_NAMES.iter().zip(c).map(|(n, v)| (n.to_string(), round(v, 3))).collect()),
+        CutoffUsed::PerCoordinate(c) => Value::Object(
+            COORDINATE_NAMES
+                .iter()
+                .zip(c)
+                .map(|(n, v)| (n.to_string(), round(v, 3)))
+                .collect(),
+        ),
     };
-    let events = [("ip", a.phases.ip), ("ghjf", a.phases.ghjf), ("fp", a.phases.fp)];
-    let phases: Map<String, Value> = events.iter().map(|(n, k)| (n.to_string(), json!({ "frame": k, "time_s": round(a.frames[*k].time_s, 5) }))).collect();
+    let events = [
+        ("ip", a.phases.ip),
+        ("ghjf", a.phases.ghjf),
+        ("fp", a.phases.fp),
+    ];
+    let phases: Map<String, Value> = events
+        .iter()
+        .map(|(n, k)| {
+            (
+                n.to_string(),
+                json!({ "frame": k, "time_s": round(a.frames[*k].time_s, 5) }),
+            )
+        })
+        .collect();
     let table1: Map<String, Value> = events
         .iter()
         .map(|(n, k)| {
@@ -135,7 +184,12 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Value {
         })
         .collect();
     let peak = a.shoulder_peak();
-    let mean_cm_x = |from: usize, to: usize| round(a.frames[from..to].iter().map(|f| f.cm.x).sum::<f64>() / (to - from).max(1) as f64, 4);
+    let mean_cm_x = |from: usize, to: usize| {
+        round(
+            a.frames[from..to].iter().map(|f| f.cm.x).sum::<f64>() / (to - from).max(1) as f64,
+            4,
+        )
+    };
     let max_correction = a.frames[a.phases.ip..=a.phases.fp]
         .iter()
         .filter_map(|f| f.balance_theta1_rad.map(|b| (b - f.theta_rad[0]).abs()))

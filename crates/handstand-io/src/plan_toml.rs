@@ -49,8 +49,20 @@ pub const DEFAULT_EDGE_S: f64 = 0.5;
 pub const DEFAULT_REST_S: f64 = 0.5;
 pub const DEFAULT_SAMPLE_RATE_HZ: f64 = 100.0;
 
-fn key(time_s: f64, shoulder_deg: f64, hip_deg: f64, wrist_deg: Option<f64>, cm_x_m: Option<f64>) -> KeyPosture {
-    KeyPosture { time_s, shoulder_rad: shoulder_deg.to_radians(), hip_rad: hip_deg.to_radians(), wrist_rad: wrist_deg.map(f64::to_radians), cm_x_m: cm_x_m.unwrap_or(0.0) }
+fn key(
+    time_s: f64,
+    shoulder_deg: f64,
+    hip_deg: f64,
+    wrist_deg: Option<f64>,
+    cm_x_m: Option<f64>,
+) -> KeyPosture {
+    KeyPosture {
+        time_s,
+        shoulder_rad: shoulder_deg.to_radians(),
+        hip_rad: hip_deg.to_radians(),
+        wrist_rad: wrist_deg.map(f64::to_radians),
+        cm_x_m: cm_x_m.unwrap_or(0.0),
+    }
 }
 
 /// Parses a plan from the text of `file` (named in errors).
@@ -63,31 +75,78 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<PressPlan, InputError> {
         err
     })?;
     let bad = |k: &str, m: String| InputError::new(file, m).at_key(k);
-    let positive = |k: &str, v: f64| if v.is_finite() && v > 0.0 { Ok(v) } else { Err(bad(k, format!("must be a positive number (got {v})"))) };
+    let positive = |k: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(bad(k, format!("must be a positive number (got {v})")))
+        }
+    };
     let total = positive("total_time_s", p.total_time_s)?;
     if !(p.pct_ip_to_ghjf > 0.0 && p.pct_ip_to_ghjf < 100.0) {
-        return Err(bad("pct_ip_to_ghjf", format!("must lie strictly between 0 and 100 (got {})", p.pct_ip_to_ghjf)));
+        return Err(bad(
+            "pct_ip_to_ghjf",
+            format!(
+                "must lie strictly between 0 and 100 (got {})",
+                p.pct_ip_to_ghjf
+            ),
+        ));
     }
     let profile = match p.profile.as_deref().unwrap_or("constant_velocity") {
-        "constant_velocity" => Profile::ConstantVelocity { edge_s: p.edge_s.map_or(Ok(DEFAULT_EDGE_S), |e| positive("edge_s", e))? },
+        "constant_velocity" => Profile::ConstantVelocity {
+            edge_s: p
+                .edge_s
+                .map_or(Ok(DEFAULT_EDGE_S), |e| positive("edge_s", e))?,
+        },
         "minimum_jerk" => {
             if p.edge_s.is_some() {
-                return Err(bad("edge_s", "applies only to profile = \"constant_velocity\"".into()));
+                return Err(bad(
+                    "edge_s",
+                    "applies only to profile = \"constant_velocity\"".into(),
+                ));
             }
             Profile::MinimumJerk
         }
-        other => return Err(bad("profile", format!("unknown profile '{other}' (known: constant_velocity, minimum_jerk)"))),
+        other => {
+            return Err(bad(
+                "profile",
+                format!("unknown profile '{other}' (known: constant_velocity, minimum_jerk)"),
+            ))
+        }
     };
     let wrist = match p.wrist.as_deref().unwrap_or("balance") {
         "balance" => WristControl::Balance,
         "given" => WristControl::Given,
-        other => return Err(bad("wrist", format!("unknown wrist control '{other}' (known: balance, given)"))),
+        other => {
+            return Err(bad(
+                "wrist",
+                format!("unknown wrist control '{other}' (known: balance, given)"),
+            ))
+        }
     };
     let ghjf_time = total * p.pct_ip_to_ghjf / 100.0;
     let mut keys = vec![
-        key(0.0, p.ip.shoulder_deg, p.ip.hip_deg, p.ip.wrist_deg, p.ip.cm_x_m),
-        key(ghjf_time, p.ghjf.shoulder_deg, p.ghjf.hip_deg, p.ghjf.wrist_deg, p.ghjf.cm_x_m),
-        key(total, p.fp.shoulder_deg, p.fp.hip_deg, p.fp.wrist_deg, p.fp.cm_x_m),
+        key(
+            0.0,
+            p.ip.shoulder_deg,
+            p.ip.hip_deg,
+            p.ip.wrist_deg,
+            p.ip.cm_x_m,
+        ),
+        key(
+            ghjf_time,
+            p.ghjf.shoulder_deg,
+            p.ghjf.hip_deg,
+            p.ghjf.wrist_deg,
+            p.ghjf.cm_x_m,
+        ),
+        key(
+            total,
+            p.fp.shoulder_deg,
+            p.fp.hip_deg,
+            p.fp.wrist_deg,
+            p.fp.cm_x_m,
+        ),
     ];
     let mut names = vec!["ip".to_string(), "ghjf".to_string(), "fp".to_string()];
     for (i, v) in p.via.iter().enumerate() {
@@ -95,25 +154,50 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<PressPlan, InputError> {
         if !(v.time_s > 0.0 && v.time_s < total) || (v.time_s - ghjf_time).abs() < 1e-9 {
             return Err(bad(&format!("{name}.time_s"), format!("must lie strictly between IP (0 s) and FP ({total} s), and not at GHJF ({ghjf_time} s) (got {})", v.time_s)));
         }
-        keys.push(key(v.time_s, v.shoulder_deg, v.hip_deg, v.wrist_deg, v.cm_x_m));
+        keys.push(key(
+            v.time_s,
+            v.shoulder_deg,
+            v.hip_deg,
+            v.wrist_deg,
+            v.cm_x_m,
+        ));
         names.push(name);
     }
     let mut order: Vec<usize> = (0..keys.len()).collect();
     order.sort_by(|&a, &b| keys[a].time_s.total_cmp(&keys[b].time_s));
-    if let Some(w) = order.windows(2).find(|w| keys[w[0]].time_s == keys[w[1]].time_s) {
-        return Err(bad(&format!("{}.time_s", names[w[1]]), format!("two postures at the same time {} s", keys[w[1]].time_s)));
+    if let Some(w) = order
+        .windows(2)
+        .find(|w| keys[w[0]].time_s == keys[w[1]].time_s)
+    {
+        return Err(bad(
+            &format!("{}.time_s", names[w[1]]),
+            format!("two postures at the same time {} s", keys[w[1]].time_s),
+        ));
     }
     for (k, name) in keys.iter().zip(&names) {
-        for (field, v) in [("shoulder_deg", k.shoulder_rad), ("hip_deg", k.hip_rad), ("cm_x_m", k.cm_x_m)] {
+        for (field, v) in [
+            ("shoulder_deg", k.shoulder_rad),
+            ("hip_deg", k.hip_rad),
+            ("cm_x_m", k.cm_x_m),
+        ] {
             if !v.is_finite() {
-                return Err(bad(&format!("{name}.{field}"), "must be a finite number".into()));
+                return Err(bad(
+                    &format!("{name}.{field}"),
+                    "must be a finite number".into(),
+                ));
             }
         }
         if wrist == WristControl::Given && k.wrist_rad.is_none() {
-            return Err(bad(&format!("{name}.wrist_deg"), "is required when wrist = \"given\"".into()));
+            return Err(bad(
+                &format!("{name}.wrist_deg"),
+                "is required when wrist = \"given\"".into(),
+            ));
         }
         if wrist == WristControl::Balance && k.wrist_rad.is_some() {
-            return Err(bad(&format!("{name}.wrist_deg"), "is only used with wrist = \"given\"; with wrist = \"balance\" it is solved".into()));
+            return Err(bad(
+                &format!("{name}.wrist_deg"),
+                "is only used with wrist = \"given\"; with wrist = \"balance\" it is solved".into(),
+            ));
         }
     }
     let ghjf = order.iter().position(|&i| i == 1).unwrap_or(1);
@@ -129,12 +213,15 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<PressPlan, InputError> {
         wrist,
         rest_before_s: rest("rest_before_s", p.rest_before_s)?,
         rest_after_s: rest("rest_after_s", p.rest_after_s)?,
-        sample_rate_hz: p.sample_rate_hz.map_or(Ok(DEFAULT_SAMPLE_RATE_HZ), |r| positive("sample_rate_hz", r))?,
+        sample_rate_hz: p.sample_rate_hz.map_or(Ok(DEFAULT_SAMPLE_RATE_HZ), |r| {
+            positive("sample_rate_hz", r)
+        })?,
     })
 }
 
 pub fn read_plan(file: &Path) -> Result<PressPlan, InputError> {
-    let text = std::fs::read_to_string(file).map_err(|e| InputError::new(file, format!("cannot read the file: {e}")))?;
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| InputError::new(file, format!("cannot read the file: {e}")))?;
     parse_plan(file, &text)
 }
 
@@ -162,7 +249,10 @@ mod tests {
     fn bad_plans_name_the_key() {
         let e = parse(&BASE.replace("pct_ip_to_ghjf = 37", "pct_ip_to_ghjf = 120")).unwrap_err();
         assert_eq!(e.key.as_deref(), Some("pct_ip_to_ghjf"));
-        let e = parse(&format!("{BASE}[[via]]\ntime_s = 7\nshoulder_deg = 1\nhip_deg = 1\n")).unwrap_err();
+        let e = parse(&format!(
+            "{BASE}[[via]]\ntime_s = 7\nshoulder_deg = 1\nhip_deg = 1\n"
+        ))
+        .unwrap_err();
         assert_eq!(e.key.as_deref(), Some("via[0].time_s"));
         let e = parse(&format!("{BASE}speed = 3\n")).unwrap_err();
         assert!(e.to_string().contains("speed"), "{e}");
@@ -170,7 +260,11 @@ mod tests {
         assert_eq!(e.key.as_deref(), Some("ip.wrist_deg"));
         let e = parse(&BASE.replace("total_time_s = 6", "total_time_s = 0")).unwrap_err();
         assert_eq!(e.key.as_deref(), Some("total_time_s"));
-        let e = parse(&BASE.replace("pct_ip_to_ghjf = 37", "pct_ip_to_ghjf = 37\nprofile = \"bang_bang\"")).unwrap_err();
+        let e = parse(&BASE.replace(
+            "pct_ip_to_ghjf = 37",
+            "pct_ip_to_ghjf = 37\nprofile = \"bang_bang\"",
+        ))
+        .unwrap_err();
         assert_eq!(e.key.as_deref(), Some("profile"));
     }
 }

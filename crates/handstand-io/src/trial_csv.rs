@@ -62,22 +62,37 @@ pub struct LoadedTrial {
 }
 
 fn is_missing(cell: &str) -> bool {
-    cell.is_empty() || cell.eq_ignore_ascii_case("nan") || cell.eq_ignore_ascii_case("na") || cell.eq_ignore_ascii_case("null")
+    cell.is_empty()
+        || cell.eq_ignore_ascii_case("nan")
+        || cell.eq_ignore_ascii_case("na")
+        || cell.eq_ignore_ascii_case("null")
 }
 
 /// Parses a trial from the text of `file` (named in errors).
 pub fn parse_trial(file: &Path, text: &str, opts: &ReadOptions) -> Result<LoadedTrial, InputError> {
     let err = |m: String| InputError::new(file, m);
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut rows = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r'))).filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
+    let mut rows = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
     let (header_line, header) = rows.next().ok_or_else(|| err("the file is empty: expected a header row naming time, wrist_x, wrist_y, shoulder_x, ...".into()))?;
-    let sep = [',', ';', '\t'].into_iter().max_by_key(|c| header.matches(*c).count()).unwrap_or(',');
-    let names: Vec<String> = header.split(sep).map(|h| h.trim().trim_matches('"').trim().to_ascii_lowercase()).collect();
+    let sep = [',', ';', '\t']
+        .into_iter()
+        .max_by_key(|c| header.matches(*c).count())
+        .unwrap_or(',');
+    let names: Vec<String> = header
+        .split(sep)
+        .map(|h| h.trim().trim_matches('"').trim().to_ascii_lowercase())
+        .collect();
     let find = |want: &str| -> Result<Option<usize>, InputError> {
         let mut hits = names.iter().enumerate().filter(|(_, n)| *n == want);
         match (hits.next(), hits.next()) {
             (Some((i, _)), None) => Ok(Some(i)),
-            (Some(_), Some((j, _))) => Err(err(format!("column '{want}' appears more than once")).at_line(header_line).at_column(j + 1, want)),
+            (Some(_), Some((j, _))) => Err(err(format!("column '{want}' appears more than once"))
+                .at_line(header_line)
+                .at_column(j + 1, want)),
             (None, _) => Ok(None),
         }
     };
@@ -91,26 +106,57 @@ pub fn parse_trial(file: &Path, text: &str, opts: &ReadOptions) -> Result<Loaded
         }
     }
     if !missing.is_empty() {
-        return Err(err(format!("missing column(s) {} in the header (found: {})", missing.join(", "), names.join(", "))).at_line(header_line));
+        return Err(err(format!(
+            "missing column(s) {} in the header (found: {})",
+            missing.join(", "),
+            names.join(", ")
+        ))
+        .at_line(header_line));
     }
     match (time_col, opts.fps) {
-        (None, None) => return Err(err("no 'time' column: give the frame rate with --fps".into()).at_line(header_line)),
-        (Some(_), Some(_)) => return Err(err("the file has a 'time' column and --fps was given too: drop one".into()).at_line(header_line)),
-        (None, Some(fps)) if !(fps.is_finite() && fps > 0.0) => return Err(err(format!("--fps must be a positive number (got {fps})"))),
+        (None, None) => {
+            return Err(
+                err("no 'time' column: give the frame rate with --fps".into()).at_line(header_line),
+            )
+        }
+        (Some(_), Some(_)) => {
+            return Err(err(
+                "the file has a 'time' column and --fps was given too: drop one".into(),
+            )
+            .at_line(header_line))
+        }
+        (None, Some(fps)) if !(fps.is_finite() && fps > 0.0) => {
+            return Err(err(format!("--fps must be a positive number (got {fps})")))
+        }
         _ => {}
     }
 
-    let needed_col = coord_cols.iter().copied().chain(time_col).max().unwrap_or(0);
+    let needed_col = coord_cols
+        .iter()
+        .copied()
+        .chain(time_col)
+        .max()
+        .unwrap_or(0);
     let scale = opts.units.to_metres();
     let mut time_s = Vec::new();
     let mut coords: [Vec<f64>; 8] = Default::default();
     let mut lines = Vec::new();
     for (line, row) in rows {
-        let cells: Vec<&str> = row.split(sep).map(|c| c.trim().trim_matches('"').trim()).collect();
+        let cells: Vec<&str> = row
+            .split(sep)
+            .map(|c| c.trim().trim_matches('"').trim())
+            .collect();
         // A short row may lack only ignored columns; a long one may carry only empty trailing
         // cells (a trailing separator): anything else means a broken row or the wrong separator.
-        if cells.len() <= needed_col || (cells.len() > names.len() && cells[names.len()..].iter().any(|c| !c.is_empty())) {
-            return Err(err(format!("{} cells where the header has {} columns", cells.len(), names.len())).at_line(line));
+        if cells.len() <= needed_col
+            || (cells.len() > names.len() && cells[names.len()..].iter().any(|c| !c.is_empty()))
+        {
+            return Err(err(format!(
+                "{} cells where the header has {} columns",
+                cells.len(),
+                names.len()
+            ))
+            .at_line(line));
         }
         let number = |col: usize| -> Result<f64, InputError> {
             let cell = cells[col];
@@ -120,17 +166,27 @@ pub fn parse_trial(file: &Path, text: &str, opts: &ReadOptions) -> Result<Loaded
             cell.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| err(format!("'{cell}' is not a number")).at_line(line).at_column(col + 1, &names[col]))
+                .ok_or_else(|| {
+                    err(format!("'{cell}' is not a number"))
+                        .at_line(line)
+                        .at_column(col + 1, &names[col])
+                })
         };
         let t = match time_col {
             Some(col) => {
                 let t = number(col)?;
                 if t.is_nan() {
-                    return Err(err("time is missing".into()).at_line(line).at_column(col + 1, "time"));
+                    return Err(err("time is missing".into())
+                        .at_line(line)
+                        .at_column(col + 1, "time"));
                 }
                 if let Some(&prev) = time_s.last() {
                     if t <= prev {
-                        return Err(err(format!("time {t} s does not increase (previous row: {prev} s)")).at_line(line).at_column(col + 1, "time"));
+                        return Err(err(format!(
+                            "time {t} s does not increase (previous row: {prev} s)"
+                        ))
+                        .at_line(line)
+                        .at_column(col + 1, "time"));
                     }
                 }
                 t
@@ -156,23 +212,41 @@ pub fn parse_trial(file: &Path, text: &str, opts: &ReadOptions) -> Result<Loaded
                 .at_column(col + 1, &names[col]),
             GapError::AllMissing => err("every value is missing".into()).at_column(col + 1, &names[col]),
         })?;
-        filled.extend(gaps.into_iter().map(|g| FilledRun { coordinate: COORDINATE_NAMES[c], first_frame: g.start, frames: g.len, first_line: lines[g.start] }));
+        filled.extend(gaps.into_iter().map(|g| FilledRun {
+            coordinate: COORDINATE_NAMES[c],
+            first_frame: g.start,
+            frames: g.len,
+            first_line: lines[g.start],
+        }));
     }
     let postures = (0..time_s.len())
         .map(|k| {
             let v = |j: usize| Vec2::new(coords[2 * j][k], coords[2 * j + 1][k]);
-            Posture { wrist: v(0), shoulder: v(1), hip: v(2), ankle: v(3) }
+            Posture {
+                wrist: v(0),
+                shoulder: v(1),
+                hip: v(2),
+                ankle: v(3),
+            }
         })
         .collect();
-    Ok(LoadedTrial { trial: Trial { time_s, postures }, lines, filled })
+    Ok(LoadedTrial {
+        trial: Trial { time_s, postures },
+        lines,
+        filled,
+    })
 }
 
 /// Reads and parses a trial file.
 pub fn read_trial(file: &Path, opts: &ReadOptions) -> Result<LoadedTrial, InputError> {
-    let bytes = std::fs::read(file).map_err(|e| InputError::new(file, format!("cannot read the file: {e}")))?;
+    let bytes = std::fs::read(file)
+        .map_err(|e| InputError::new(file, format!("cannot read the file: {e}")))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let offset = e.utf8_error().valid_up_to();
-        InputError::new(file, format!("not UTF-8 text (invalid byte at offset {offset})"))
+        InputError::new(
+            file,
+            format!("not UTF-8 text (invalid byte at offset {offset})"),
+        )
     })?;
     parse_trial(file, &text, opts)
 }
@@ -199,17 +273,25 @@ pub fn trial_to_csv(trial: &Trial, comment_lines: &[&str]) -> String {
 mod tests {
     use super::*;
 
-    const OPTS: ReadOptions = ReadOptions { units: Units::Metres, fps: None, max_gap_frames: 2 };
+    const OPTS: ReadOptions = ReadOptions {
+        units: Units::Metres,
+        fps: None,
+        max_gap_frames: 2,
+    };
 
     fn parse(text: &str) -> Result<LoadedTrial, InputError> {
         parse_trial(Path::new("t.csv"), text, &OPTS)
     }
 
-    const HEADER: &str = "ankle_x,ankle_y,hip_x,hip_y,shoulder_x,shoulder_y,wrist_x,wrist_y,time,extra";
+    const HEADER: &str =
+        "ankle_x,ankle_y,hip_x,hip_y,shoulder_x,shoulder_y,wrist_x,wrist_y,time,extra";
 
     #[test]
     fn reads_columns_in_any_order() {
-        let t = parse(&format!("{HEADER}\n1,2,3,4,5,6,7,8,0.0,x\n1,2,3,4,5,6,7,8,0.1,y\n")).unwrap();
+        let t = parse(&format!(
+            "{HEADER}\n1,2,3,4,5,6,7,8,0.0,x\n1,2,3,4,5,6,7,8,0.1,y\n"
+        ))
+        .unwrap();
         assert_eq!(t.trial.postures[0].wrist, Vec2::new(7.0, 8.0));
         assert_eq!(t.trial.postures[1].ankle, Vec2::new(1.0, 2.0));
         assert_eq!(t.trial.time_s, vec![0.0, 0.1]);
@@ -218,21 +300,47 @@ mod tests {
 
     #[test]
     fn fills_short_gaps_and_reports_them() {
-        let t = parse(&format!("{HEADER}\n1,2,3,4,5,6,7,8,0.0\n,2,3,4,5,6,7,8,0.1\n3,2,3,4,5,6,7,8,0.2\n")).unwrap();
+        let t = parse(&format!(
+            "{HEADER}\n1,2,3,4,5,6,7,8,0.0\n,2,3,4,5,6,7,8,0.1\n3,2,3,4,5,6,7,8,0.2\n"
+        ))
+        .unwrap();
         assert!((t.trial.postures[1].ankle.x - 2.0).abs() < 1e-12);
-        assert_eq!(t.filled, vec![FilledRun { coordinate: "ankle_x", first_frame: 1, frames: 1, first_line: 3 }]);
+        assert_eq!(
+            t.filled,
+            vec![FilledRun {
+                coordinate: "ankle_x",
+                first_frame: 1,
+                frames: 1,
+                first_line: 3
+            }]
+        );
     }
 
     #[test]
     fn errors_name_line_and_column() {
-        let e = parse(&format!("{HEADER}\n1,2,3,4,5,6,7,8,0.0\n1,2,3,x4,5,6,7,8,0.1\n")).unwrap_err();
-        assert_eq!(e.to_string(), "t.csv:3:4: column 'hip_y': 'x4' is not a number");
-        let e = parse(&format!("{HEADER}\n1,2,3,4,5,6,7,8,0.1\n1,2,3,4,5,6,7,8,0.1\n")).unwrap_err();
+        let e = parse(&format!(
+            "{HEADER}\n1,2,3,4,5,6,7,8,0.0\n1,2,3,x4,5,6,7,8,0.1\n"
+        ))
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.csv:3:4: column 'hip_y': 'x4' is not a number"
+        );
+        let e = parse(&format!(
+            "{HEADER}\n1,2,3,4,5,6,7,8,0.1\n1,2,3,4,5,6,7,8,0.1\n"
+        ))
+        .unwrap_err();
         assert_eq!((e.line, e.column.as_ref().map(|c| c.0)), (Some(3), Some(9)));
         let e = parse("time,wrist_x,wrist_y\n").unwrap_err();
-        assert!(e.to_string().contains("missing column(s) shoulder_x"), "{e}");
+        assert!(
+            e.to_string().contains("missing column(s) shoulder_x"),
+            "{e}"
+        );
         assert!(parse("").unwrap_err().to_string().contains("empty"));
-        let e = parse("time,wrist_x,wrist_x,wrist_y,shoulder_x,shoulder_y,hip_x,hip_y,ankle_x,ankle_y\n").unwrap_err();
+        let e = parse(
+            "time,wrist_x,wrist_x,wrist_y,shoulder_x,shoulder_y,hip_x,hip_y,ankle_x,ankle_y\n",
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("more than once"), "{e}");
     }
 }

@@ -10,17 +10,27 @@ use handstand::segments::{dempster, Subject};
 use handstand::vec2::Vec2;
 
 fn frames(n: usize) -> Vec<(Posture, [handstand::kinematics::LinkMotion; 3])> {
-    let model = Subject::new(70.0, dempster()).body_model([0.6, 0.55, 0.9]).unwrap();
+    let model = Subject::new(70.0, dempster())
+        .body_model([0.6, 0.55, 0.9])
+        .unwrap();
     (0..n)
         .map(|k| {
             let t = k as f64 * 1e-3;
-            chain_motion(&model, Vec2::ZERO, [1.5 + 0.1 * t.sin(), 2.0 - 0.5 * t, 3.0 - t], [0.1, -0.5, -1.0], [0.2, 0.1, -0.3])
+            chain_motion(
+                &model,
+                Vec2::ZERO,
+                [1.5 + 0.1 * t.sin(), 2.0 - 0.5 * t, 3.0 - t],
+                [0.1, -0.5, -1.0],
+                [0.2, 0.1, -0.3],
+            )
         })
         .collect()
 }
 
 fn bench(c: &mut Criterion) {
-    let model = Subject::new(70.0, dempster()).body_model([0.6, 0.55, 0.9]).unwrap();
+    let model = Subject::new(70.0, dempster())
+        .body_model([0.6, 0.55, 0.9])
+        .unwrap();
     let data = frames(10_000);
     let mut g = c.benchmark_group("inverse_dynamics");
     g.throughput(Throughput::Elements(data.len() as u64));
@@ -39,7 +49,17 @@ fn bench(c: &mut Criterion) {
     let time_s: Vec<f64> = (0..n).map(|k| k as f64 / 1000.0).collect();
     let postures = time_s
         .iter()
-        .map(|&t| Posture::from_angles(Vec2::ZERO, [1.45 + 0.1 * (0.6 * t).sin(), 1.9 - 0.5 * (0.6 * t).sin(), 3.1 - 1.5 * (0.6 * t).sin()], [0.6, 0.55, 0.88]))
+        .map(|&t| {
+            Posture::from_angles(
+                Vec2::ZERO,
+                [
+                    1.45 + 0.1 * (0.6 * t).sin(),
+                    1.9 - 0.5 * (0.6 * t).sin(),
+                    3.1 - 1.5 * (0.6 * t).sin(),
+                ],
+                [0.6, 0.55, 0.88],
+            )
+        })
         .collect();
     let trial = Trial { time_s, postures };
     let subject = Subject::new(70.0, dempster());
@@ -47,7 +67,11 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.throughput(Throughput::Elements(n as u64));
     g.bench_function("2hz_100000_frames", |b| {
-        b.iter_batched(|| trial.clone(), |t| analyze(&t, &subject, &AnalysisOptions::default()).map(|a| a.frames.len()), BatchSize::LargeInput)
+        b.iter_batched(
+            || trial.clone(),
+            |t| analyze(&t, &subject, &AnalysisOptions::default()).map(|a| a.frames.len()),
+            BatchSize::LargeInput,
+        )
     });
     g.finish();
 }

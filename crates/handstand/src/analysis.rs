@@ -22,18 +22,41 @@ pub struct Trial {
 }
 
 /// The eight coordinate names, in the order `Trial::coordinate` numbers them.
-pub const COORDINATE_NAMES: [&str; 8] = ["wrist_x", "wrist_y", "shoulder_x", "shoulder_y", "hip_x", "hip_y", "ankle_x", "ankle_y"];
+pub const COORDINATE_NAMES: [&str; 8] = [
+    "wrist_x",
+    "wrist_y",
+    "shoulder_x",
+    "shoulder_y",
+    "hip_x",
+    "hip_y",
+    "ankle_x",
+    "ankle_y",
+];
 
 impl Trial {
     /// Coordinate `c` (0..8, see `COORDINATE_NAMES`) of every frame.
     pub fn coordinate(&self, c: usize) -> Vec<f64> {
-        self.postures.iter().map(|p| { let j = p.joints()[c / 2]; if c % 2 == 0 { j.x } else { j.y } }).collect()
+        self.postures
+            .iter()
+            .map(|p| {
+                let j = p.joints()[c / 2];
+                if c.is_multiple_of(2) {
+                    j.x
+                } else {
+                    j.y
+                }
+            })
+            .collect()
     }
 
     fn set_coordinate(&mut self, c: usize, values: &[f64]) {
         for (p, &v) in self.postures.iter_mut().zip(values) {
             let mut j = p.joints();
-            if c % 2 == 0 { j[c / 2].x = v } else { j[c / 2].y = v }
+            if c.is_multiple_of(2) {
+                j[c / 2].x = v
+            } else {
+                j[c / 2].y = v
+            }
             *p = Posture::from_joints(j);
         }
     }
@@ -77,7 +100,11 @@ pub struct AnalysisOptions {
 
 impl Default for AnalysisOptions {
     fn default() -> Self {
-        AnalysisOptions { cutoff: CutoffChoice::Hz(2.0), facing: Facing::Auto, phases: PhaseOptions::default() }
+        AnalysisOptions {
+            cutoff: CutoffChoice::Hz(2.0),
+            facing: Facing::Auto,
+            phases: PhaseOptions::default(),
+        }
     }
 }
 
@@ -89,27 +116,58 @@ pub const MIN_FRAMES_FILTERED: usize = 10;
 /// Why a trial cannot be analysed. Frames are numbered from 0.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnalysisError {
-    TooFewFrames { frames: usize, needed: usize },
-    TimeNotIncreasing { frame: usize },
-    NotFinite { frame: usize, coordinate: &'static str },
-    ZeroLengthLink { link: LinkId, frame: usize },
+    TooFewFrames {
+        frames: usize,
+        needed: usize,
+    },
+    TimeNotIncreasing {
+        frame: usize,
+    },
+    NotFinite {
+        frame: usize,
+        coordinate: &'static str,
+    },
+    ZeroLengthLink {
+        link: LinkId,
+        frame: usize,
+    },
     Segment(SegmentError),
-    Filter { coordinate: &'static str, error: FilterError },
+    Filter {
+        coordinate: &'static str,
+        error: FilterError,
+    },
     Phase(PhaseError),
 }
 
 impl fmt::Display for AnalysisError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            AnalysisError::TooFewFrames { frames, needed } => write!(f, "{frames} frames are too few: at least {needed} are needed"),
-            AnalysisError::TimeNotIncreasing { frame } => write!(f, "time does not increase strictly at frame {frame}"),
-            AnalysisError::NotFinite { frame, coordinate } => write!(f, "{coordinate} is not a finite number at frame {frame}"),
+            AnalysisError::TooFewFrames { frames, needed } => write!(
+                f,
+                "{frames} frames are too few: at least {needed} are needed"
+            ),
+            AnalysisError::TimeNotIncreasing { frame } => {
+                write!(f, "time does not increase strictly at frame {frame}")
+            }
+            AnalysisError::NotFinite { frame, coordinate } => {
+                write!(f, "{coordinate} is not a finite number at frame {frame}")
+            }
             AnalysisError::ZeroLengthLink { link, frame } => {
-                let ends = match link { LinkId::Arms => "wrist and shoulder", LinkId::Trunk => "shoulder and hip", LinkId::Legs => "hip and ankle" };
-                write!(f, "the {} have zero length at frame {frame}: {ends} coincide", link.key())
+                let ends = match link {
+                    LinkId::Arms => "wrist and shoulder",
+                    LinkId::Trunk => "shoulder and hip",
+                    LinkId::Legs => "hip and ankle",
+                };
+                write!(
+                    f,
+                    "the {} have zero length at frame {frame}: {ends} coincide",
+                    link.key()
+                )
             }
             AnalysisError::Segment(e) => write!(f, "{e}"),
-            AnalysisError::Filter { coordinate, error } => write!(f, "cannot filter {coordinate}: {error}"),
+            AnalysisError::Filter { coordinate, error } => {
+                write!(f, "cannot filter {coordinate}: {error}")
+            }
             AnalysisError::Phase(e) => write!(f, "{e}"),
         }
     }
@@ -164,6 +222,21 @@ pub struct PhasePosture {
     pub cm_angle_rad: f64,
 }
 
+impl PhasePosture {
+    /// Table 1's rows for this event: (the paper's name, value in rad).
+    pub fn rows(&self) -> [(&'static str, f64); 4] {
+        [
+            ("Wrist JA", self.wrist_angle_rad),
+            ("Shoulder JA", self.shoulder_angle_rad),
+            ("Hip JA", self.hip_angle_rad),
+            ("CM position", self.cm_angle_rad),
+        ]
+    }
+}
+
+/// A quantity read off one frame, for building series and tables.
+pub type FrameValue = fn(&Frame) -> f64;
+
 /// The largest normalized shoulder torque between IP and FP.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShoulderPeak {
@@ -175,7 +248,21 @@ pub struct ShoulderPeak {
 impl Analysis {
     pub fn phase_posture(&self, frame: usize) -> PhasePosture {
         let f = &self.frames[frame];
-        PhasePosture { wrist_angle_rad: f.theta_rad[0], shoulder_angle_rad: f.shoulder_angle_rad, hip_angle_rad: f.hip_angle_rad, cm_angle_rad: f.cm_angle_rad }
+        PhasePosture {
+            wrist_angle_rad: f.theta_rad[0],
+            shoulder_angle_rad: f.shoulder_angle_rad,
+            hip_angle_rad: f.hip_angle_rad,
+            cm_angle_rad: f.cm_angle_rad,
+        }
+    }
+
+    /// The phase events with their names: IP, GHJF, FP.
+    pub fn phase_frames(&self) -> [(&'static str, usize); 3] {
+        [
+            ("IP", self.phases.ip),
+            ("GHJF", self.phases.ghjf),
+            ("FP", self.phases.fp),
+        ]
     }
 
     fn movement(&self) -> &[Frame] {
@@ -184,20 +271,40 @@ impl Analysis {
 
     /// The frame of largest |normalized shoulder torque| from IP to FP, with its signed value.
     pub fn shoulder_peak(&self) -> ShoulderPeak {
-        let (k, f) = self.movement().iter().enumerate().fold((0, &self.frames[self.phases.ip]), |best, (k, f)| {
-            if f.shoulder_pct_planche.abs() > best.1.shoulder_pct_planche.abs() { (k, f) } else { best }
-        });
-        ShoulderPeak { frame: self.phases.ip + k, pct_planche: f.shoulder_pct_planche, shoulder_angle_rad: f.shoulder_angle_rad }
+        let (k, f) = self.movement().iter().enumerate().fold(
+            (0, &self.frames[self.phases.ip]),
+            |best, (k, f)| {
+                if f.shoulder_pct_planche.abs() > best.1.shoulder_pct_planche.abs() {
+                    (k, f)
+                } else {
+                    best
+                }
+            },
+        );
+        ShoulderPeak {
+            frame: self.phases.ip + k,
+            pct_planche: f.shoulder_pct_planche,
+            shoulder_angle_rad: f.shoulder_angle_rad,
+        }
     }
 
     /// Largest |horizontal CM offset from the wrist| from IP to FP, m.
     pub fn max_cm_horizontal_m(&self) -> f64 {
-        self.movement().iter().map(|f| f.cm.x.abs()).fold(0.0, f64::max)
+        self.movement()
+            .iter()
+            .map(|f| f.cm.x.abs())
+            .fold(0.0, f64::max)
     }
 
     /// Shoulder torque impulse from IP to FP, the integral of |T_shoulder| dt (trapezoids), N m s.
     pub fn shoulder_impulse_nms(&self) -> f64 {
-        self.movement().windows(2).map(|w| 0.5 * (w[0].loads[1].torque_nm.abs() + w[1].loads[1].torque_nm.abs()) * (w[1].time_s - w[0].time_s)).sum()
+        self.movement()
+            .windows(2)
+            .map(|w| {
+                0.5 * (w[0].loads[1].torque_nm.abs() + w[1].loads[1].torque_nm.abs())
+                    * (w[1].time_s - w[0].time_s)
+            })
+            .sum()
     }
 }
 
@@ -210,7 +317,10 @@ fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
         for (j, v) in p.joints().iter().enumerate() {
             for (c, x) in [(2 * j, v.x), (2 * j + 1, v.y)] {
                 if !x.is_finite() {
-                    return Err(AnalysisError::NotFinite { frame, coordinate: COORDINATE_NAMES[c] });
+                    return Err(AnalysisError::NotFinite {
+                        frame,
+                        coordinate: COORDINATE_NAMES[c],
+                    });
                 }
             }
         }
@@ -231,7 +341,11 @@ fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 /// Frames whose link length departs from the median by more than this fraction, or jumps by
@@ -246,7 +360,8 @@ fn length_warnings(trial: &Trial, medians: &[f64; 3], time_s: &[f64]) -> Vec<Str
         let bad: Vec<usize> = (0..lengths.len())
             .filter(|&k| {
                 let off = (lengths[k] - medians[i]).abs() > LENGTH_TOLERANCE * medians[i];
-                let jump = k > 0 && (lengths[k] - lengths[k - 1]).abs() > LENGTH_TOLERANCE * medians[i];
+                let jump =
+                    k > 0 && (lengths[k] - lengths[k - 1]).abs() > LENGTH_TOLERANCE * medians[i];
                 off || jump
             })
             .collect();
@@ -265,26 +380,48 @@ fn length_warnings(trial: &Trial, medians: &[f64; 3], time_s: &[f64]) -> Vec<Str
 /// facing +x. With little net trunk rotation, the hips' mean side of the wrist decides
 /// (behind it, at -x, when facing +x).
 fn faces_negative_x(trial: &Trial) -> bool {
-    let mut theta2: Vec<f64> = trial.postures.iter().map(|p| p.segment_angles()[1]).collect();
+    let mut theta2: Vec<f64> = trial
+        .postures
+        .iter()
+        .map(|p| p.segment_angles()[1])
+        .collect();
     unwrap(&mut theta2);
     let turn = theta2[theta2.len() - 1] - theta2[0];
     if turn.abs() > 30f64.to_radians() {
         return turn > 0.0;
     }
-    trial.postures.iter().map(|p| p.hip.x - p.wrist.x).sum::<f64>() > 0.0
+    trial
+        .postures
+        .iter()
+        .map(|p| p.hip.x - p.wrist.x)
+        .sum::<f64>()
+        > 0.0
 }
 
 /// Analyses one press (MODEL.md §§2-7): filter, differentiate, inverse dynamics, CM,
 /// balance, planche normalization, phases.
-pub fn analyze(trial: &Trial, subject: &Subject, opts: &AnalysisOptions) -> Result<Analysis, AnalysisError> {
-    let needed = if matches!(opts.cutoff, CutoffChoice::None) { MIN_FRAMES } else { MIN_FRAMES_FILTERED };
+pub fn analyze(
+    trial: &Trial,
+    subject: &Subject,
+    opts: &AnalysisOptions,
+) -> Result<Analysis, AnalysisError> {
+    let needed = if matches!(opts.cutoff, CutoffChoice::None) {
+        MIN_FRAMES
+    } else {
+        MIN_FRAMES_FILTERED
+    };
     validate(trial, needed)?;
     let mut warnings = Vec::new();
     let time_s = &trial.time_s;
     let steps: Vec<f64> = time_s.windows(2).map(|w| w[1] - w[0]).collect();
     let step = median(steps.clone());
     let sample_rate_hz = 1.0 / step;
-    if let Some(worst) = steps.iter().map(|d| (d - step).abs() / step).max_by(f64::total_cmp).filter(|&w| w > 0.01) {
+    if let Some(worst) = steps
+        .iter()
+        .map(|d| (d - step).abs() / step)
+        .max_by(f64::total_cmp)
+        .filter(|&w| w > 0.01)
+    {
         warnings.push(format!("time steps vary by up to {:.1} % of the median step; the filter assumes uniform sampling at {sample_rate_hz:.3} Hz", 100.0 * worst));
     }
 
@@ -299,18 +436,31 @@ pub fn analyze(trial: &Trial, subject: &Subject, opts: &AnalysisOptions) -> Resu
         warnings.push("the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame".into());
     }
 
-    let measured_lengths_m = [0, 1, 2].map(|i| median(data.postures.iter().map(|p| p.link_lengths()[i]).collect()));
+    let measured_lengths_m =
+        [0, 1, 2].map(|i| median(data.postures.iter().map(|p| p.link_lengths()[i]).collect()));
     warnings.extend(length_warnings(&data, &measured_lengths_m, time_s));
-    let wrist_travel = data.postures.iter().map(|p| (p.wrist - data.postures[0].wrist).norm()).fold(0.0, f64::max);
+    let wrist_travel = data
+        .postures
+        .iter()
+        .map(|p| (p.wrist - data.postures[0].wrist).norm())
+        .fold(0.0, f64::max);
     if wrist_travel > 0.05 {
-        warnings.push(format!("the wrist moves up to {:.1} cm from its first position; the model pins it to the bar", 100.0 * wrist_travel));
+        warnings.push(format!(
+            "the wrist moves up to {:.1} cm from its first position; the model pins it to the bar",
+            100.0 * wrist_travel
+        ));
     }
 
     let cutoff = match opts.cutoff {
         CutoffChoice::None => CutoffUsed::None,
         CutoffChoice::Hz(hz) => {
             for c in 0..8 {
-                let y = zero_lag_low_pass(&data.coordinate(c), hz, sample_rate_hz).map_err(|error| AnalysisError::Filter { coordinate: COORDINATE_NAMES[c], error })?;
+                let y = zero_lag_low_pass(&data.coordinate(c), hz, sample_rate_hz).map_err(
+                    |error| AnalysisError::Filter {
+                        coordinate: COORDINATE_NAMES[c],
+                        error,
+                    },
+                )?;
                 data.set_coordinate(c, &y);
             }
             CutoffUsed::Hz(hz)
@@ -318,24 +468,36 @@ pub fn analyze(trial: &Trial, subject: &Subject, opts: &AnalysisOptions) -> Resu
         CutoffChoice::Auto => {
             let mut chosen = [0.0; 8];
             for (c, slot) in chosen.iter_mut().enumerate() {
-                let err = |error| AnalysisError::Filter { coordinate: COORDINATE_NAMES[c], error };
+                let err = |error| AnalysisError::Filter {
+                    coordinate: COORDINATE_NAMES[c],
+                    error,
+                };
                 let x = data.coordinate(c);
                 let r = residual_analysis(&x, sample_rate_hz).map_err(err)?;
-                data.set_coordinate(c, &zero_lag_low_pass(&x, r.cutoff_hz, sample_rate_hz).map_err(err)?);
+                data.set_coordinate(
+                    c,
+                    &zero_lag_low_pass(&x, r.cutoff_hz, sample_rate_hz).map_err(err)?,
+                );
                 *slot = r.cutoff_hz;
             }
             CutoffUsed::PerCoordinate(chosen)
         }
     };
 
-    let model = subject.body_model(measured_lengths_m).map_err(AnalysisError::Segment)?;
+    let model = subject
+        .body_model(measured_lengths_m)
+        .map_err(AnalysisError::Segment)?;
     let kin = kinematics(time_s, &data.postures, &model);
     let planche = planche_torque_nm(&model);
 
     let mut theta = kin.theta_rad.clone();
     theta.iter_mut().for_each(|t| shift_into(t, 0.0));
-    let mut shoulder: Vec<f64> = (0..time_s.len()).map(|k| shoulder_angle(theta[0][k], theta[1][k])).collect();
-    let mut hip: Vec<f64> = (0..time_s.len()).map(|k| hip_angle(theta[1][k], theta[2][k])).collect();
+    let mut shoulder: Vec<f64> = (0..time_s.len())
+        .map(|k| shoulder_angle(theta[0][k], theta[1][k]))
+        .collect();
+    let mut hip: Vec<f64> = (0..time_s.len())
+        .map(|k| hip_angle(theta[1][k], theta[2][k]))
+        .collect();
     shift_into(&mut shoulder, -FRAC_PI_2);
     shift_into(&mut hip, -FRAC_PI_2);
 
@@ -348,8 +510,16 @@ pub fn analyze(trial: &Trial, subject: &Subject, opts: &AnalysisOptions) -> Resu
                 time_s: time_s[k],
                 posture,
                 theta_rad: [theta[0][k], theta[1][k], theta[2][k]],
-                omega_rad_s: [kin.omega_rad_s[0][k], kin.omega_rad_s[1][k], kin.omega_rad_s[2][k]],
-                alpha_rad_s2: [kin.alpha_rad_s2[0][k], kin.alpha_rad_s2[1][k], kin.alpha_rad_s2[2][k]],
+                omega_rad_s: [
+                    kin.omega_rad_s[0][k],
+                    kin.omega_rad_s[1][k],
+                    kin.omega_rad_s[2][k],
+                ],
+                alpha_rad_s2: [
+                    kin.alpha_rad_s2[0][k],
+                    kin.alpha_rad_s2[1][k],
+                    kin.alpha_rad_s2[2][k],
+                ],
                 shoulder_angle_rad: shoulder[k],
                 hip_angle_rad: hip[k],
                 cm,
@@ -361,7 +531,14 @@ pub fn analyze(trial: &Trial, subject: &Subject, opts: &AnalysisOptions) -> Resu
         })
         .collect();
 
-    let phases = detect_phases(time_s, &kin.omega_rad_s[1], &kin.omega_rad_s[2], &hip, &opts.phases).map_err(AnalysisError::Phase)?;
+    let phases = detect_phases(
+        time_s,
+        &kin.omega_rad_s[1],
+        &kin.omega_rad_s[2],
+        &hip,
+        &opts.phases,
+    )
+    .map_err(AnalysisError::Phase)?;
     let timing = timing(time_s, &phases);
     if frames[phases.fp].shoulder_angle_rad < 0.75 * PI {
         warnings.push(format!(

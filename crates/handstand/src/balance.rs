@@ -28,7 +28,12 @@ pub fn balance_wrist_angle(model: &BodyModel, shoulder_rad: f64, hip_rad: f64) -
 /// the CM vector must point at `acos(cm_x / rho)`, so `theta1 = acos(cm_x / rho) - angle(c0)`.
 /// `None` when no rotation reaches that offset (`|cm_x| >= rho`, or the CM on the wrist).
 /// `balance_wrist_angle` is the case `cm_x = 0`.
-pub fn wrist_angle_for_cm_offset(model: &BodyModel, shoulder_rad: f64, hip_rad: f64, cm_x_m: f64) -> Option<f64> {
+pub fn wrist_angle_for_cm_offset(
+    model: &BodyModel,
+    shoulder_rad: f64,
+    hip_rad: f64,
+    cm_x_m: f64,
+) -> Option<f64> {
     let theta = segment_angles_from_joints(0.0, shoulder_rad, hip_rad);
     let posture = Posture::from_angles(Vec2::ZERO, theta, model.links.map(|l| l.length_m));
     let c0 = center_of_mass(model, &posture);
@@ -44,7 +49,12 @@ pub fn wrist_angle_for_cm_offset(model: &BodyModel, shoulder_rad: f64, hip_rad: 
 /// `M x = A cos theta1 + B cos theta2 + C cos theta3`, `A = m1 r1 + (m2 + m3) l1`,
 /// `B = m2 r2 + m3 l2`, `C = m3 r3`. Returns the theta1 in (0, pi) (arms up from the hands)
 /// that gives offset `cm_x_m`, or `None` where none does.
-pub fn wrist_angle_for_segments(model: &BodyModel, theta2_rad: f64, theta3_rad: f64, cm_x_m: f64) -> Option<f64> {
+pub fn wrist_angle_for_segments(
+    model: &BodyModel,
+    theta2_rad: f64,
+    theta3_rad: f64,
+    cm_x_m: f64,
+) -> Option<f64> {
     let [arms, trunk, legs] = model.links;
     let a = arms.mass_kg * arms.com_m + (trunk.mass_kg + legs.mass_kg) * arms.length_m;
     let b = trunk.mass_kg * trunk.com_m + legs.mass_kg * trunk.length_m;
@@ -91,13 +101,18 @@ mod tests {
     use crate::segments::{dempster, Subject};
 
     fn model() -> BodyModel {
-        Subject::new(62.0, dempster()).body_model([0.62, 0.52, 0.86]).unwrap()
+        Subject::new(62.0, dempster())
+            .body_model([0.62, 0.52, 0.86])
+            .unwrap()
     }
 
     /// The CM's horizontal offset from the wrist at wrist angle `t1` for fixed S and H.
     fn cm_x(m: &BodyModel, t1: f64, s: f64, h: f64) -> Vec2 {
         let th = segment_angles_from_joints(t1, s, h);
-        center_of_mass(m, &Posture::from_angles(Vec2::ZERO, th, m.links.map(|l| l.length_m)))
+        center_of_mass(
+            m,
+            &Posture::from_angles(Vec2::ZERO, th, m.links.map(|l| l.length_m)),
+        )
     }
 
     #[test]
@@ -110,7 +125,11 @@ mod tests {
             assert!(cm_x(&m, lo, s, h).x > 0.0 && cm_x(&m, hi, s, h).x < 0.0);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
-                if cm_x(&m, mid, s, h).x > 0.0 { lo = mid } else { hi = mid }
+                if cm_x(&m, mid, s, h).x > 0.0 {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
             }
             assert!((closed - 0.5 * (lo + hi)).abs() < 1e-12, "S {s} H {h}");
             assert!(cm_x(&m, closed, s, h).y > 0.0);
@@ -127,7 +146,10 @@ mod tests {
             assert!((c.x - x).abs() < 1e-12 && c.y > 0.0);
             let th = segment_angles_from_joints(t1, s, h);
             let t1_eq2 = wrist_angle_for_segments(&m, th[1], th[2], x).unwrap();
-            assert!((t1_eq2 - t1.rem_euclid(TAU)).abs() < 1e-9, "{t1_eq2} vs {t1}");
+            assert!(
+                (t1_eq2 - t1.rem_euclid(TAU)).abs() < 1e-9,
+                "{t1_eq2} vs {t1}"
+            );
         }
         assert_eq!(wrist_angle_for_cm_offset(&m, s, h, 5.0), None);
         assert_eq!(wrist_angle_for_segments(&m, 1.0, 1.0, 5.0), None);
@@ -140,7 +162,10 @@ mod tests {
         let c = cm_x(&m, t1, s, h);
         let from_posture = balance_wrist_angle_for_posture(t1, c).unwrap();
         let closed = balance_wrist_angle(&m, s, h).unwrap();
-        assert!(((from_posture - closed).rem_euclid(TAU)).min((closed - from_posture).rem_euclid(TAU)) < 1e-12);
+        assert!(
+            ((from_posture - closed).rem_euclid(TAU)).min((closed - from_posture).rem_euclid(TAU))
+                < 1e-12
+        );
         assert!((from_posture - t1).abs() <= PI);
     }
 
@@ -149,8 +174,17 @@ mod tests {
         // Arms 0.62 m, trunk 0.52 m folded back along them (S = 0), legs 0.10 m in line with
         // the trunk (H = pi), ending at the wrist, with all the mass at the ankle.
         let mut m = model();
-        let link = |mass_kg, length_m, com_m| crate::segments::Link { mass_kg, length_m, com_m, inertia_kgm2: 0.1 };
-        m.links = [link(1e-300, 0.62, 0.3), link(1e-300, 0.52, 0.2), link(10.0, 0.10, 0.10)];
+        let link = |mass_kg, length_m, com_m| crate::segments::Link {
+            mass_kg,
+            length_m,
+            com_m,
+            inertia_kgm2: 0.1,
+        };
+        m.links = [
+            link(1e-300, 0.62, 0.3),
+            link(1e-300, 0.52, 0.2),
+            link(10.0, 0.10, 0.10),
+        ];
         assert_eq!(balance_wrist_angle(&m, 0.0, PI), None);
         assert_eq!(balance_wrist_angle_for_posture(0.3, Vec2::ZERO), None);
     }

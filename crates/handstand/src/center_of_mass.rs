@@ -13,7 +13,9 @@ pub fn link_center_of_mass(model: &BodyModel, posture: &Posture, i: usize) -> Ve
 
 /// Whole-body centre of mass relative to the wrist: `r_wcm = (sum m_i c_i) / M - wrist`.
 pub fn center_of_mass(model: &BodyModel, posture: &Posture) -> Vec2 {
-    let weighted = (0..3).fold(Vec2::ZERO, |acc, i| acc + link_center_of_mass(model, posture, i) * model.links[i].mass_kg);
+    let weighted = (0..3).fold(Vec2::ZERO, |acc, i| {
+        acc + link_center_of_mass(model, posture, i) * model.links[i].mass_kg
+    });
     weighted / model.total_mass_kg() - posture.wrist
 }
 
@@ -30,10 +32,17 @@ mod tests {
 
     #[test]
     fn straight_vertical_body_has_its_cm_above_the_wrist() {
-        let m = Subject::new(70.0, dempster()).body_model([0.6, 0.55, 0.9]).unwrap();
-        let p = Posture::from_angles(Vec2::new(1.0, 2.0), [std::f64::consts::FRAC_PI_2; 3], [0.6, 0.55, 0.9]);
+        let m = Subject::new(70.0, dempster())
+            .body_model([0.6, 0.55, 0.9])
+            .unwrap();
+        let p = Posture::from_angles(
+            Vec2::new(1.0, 2.0),
+            [std::f64::consts::FRAC_PI_2; 3],
+            [0.6, 0.55, 0.9],
+        );
         let c = center_of_mass(&m, &p);
-        let expected = (7.0 * 0.47 * 0.6 + 40.46 * (0.6 + 0.34 * 0.55) + 22.54 * (1.15 + 0.447 * 0.9)) / 70.0;
+        let expected =
+            (7.0 * 0.47 * 0.6 + 40.46 * (0.6 + 0.34 * 0.55) + 22.54 * (1.15 + 0.447 * 0.9)) / 70.0;
         assert!(c.x.abs() < 1e-12 && (c.y - expected).abs() < 1e-12);
         assert!((center_of_mass_angle(c) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     }

@@ -65,7 +65,9 @@ impl Biquad {
     /// Second-order Butterworth low-pass with its -3 dB point at `cutoff_hz` (one pass).
     pub fn butterworth_low_pass(cutoff_hz: f64, sample_rate_hz: f64) -> Result<Self, FilterError> {
         check_cutoff(cutoff_hz, sample_rate_hz)?;
-        Ok(Self::from_warped((std::f64::consts::PI * cutoff_hz / sample_rate_hz).tan()))
+        Ok(Self::from_warped(
+            (std::f64::consts::PI * cutoff_hz / sample_rate_hz).tan(),
+        ))
     }
 
     /// The single pass whose forward-backward application is -3 dB at `cutoff_hz` (Winter).
@@ -85,15 +87,24 @@ impl Biquad {
         let s2 = std::f64::consts::SQRT_2;
         let norm = 1.0 / (1.0 + s2 * k + k * k);
         let b0 = k * k * norm;
-        Biquad { b: [b0, 2.0 * b0, b0], a: [2.0 * (k * k - 1.0) * norm, (1.0 - s2 * k + k * k) * norm] }
+        Biquad {
+            b: [b0, 2.0 * b0, b0],
+            a: [2.0 * (k * k - 1.0) * norm, (1.0 - s2 * k + k * k) * norm],
+        }
     }
 
     /// Magnitude of the frequency response of one pass at `f_hz`.
     pub fn gain(&self, f_hz: f64, sample_rate_hz: f64) -> f64 {
         let w = std::f64::consts::TAU * f_hz / sample_rate_hz;
         let (z1, z2) = ((-w).sin_cos(), (-2.0 * w).sin_cos());
-        let num = (self.b[0] + self.b[1] * z1.1 + self.b[2] * z2.1, self.b[1] * z1.0 + self.b[2] * z2.0);
-        let den = (1.0 + self.a[0] * z1.1 + self.a[1] * z2.1, self.a[0] * z1.0 + self.a[1] * z2.0);
+        let num = (
+            self.b[0] + self.b[1] * z1.1 + self.b[2] * z2.1,
+            self.b[1] * z1.0 + self.b[2] * z2.0,
+        );
+        let den = (
+            1.0 + self.a[0] * z1.1 + self.a[1] * z2.1,
+            self.a[0] * z1.0 + self.a[1] * z2.0,
+        );
         num.0.hypot(num.1) / den.0.hypot(den.1)
     }
 
@@ -142,10 +153,17 @@ impl Biquad {
 }
 
 fn check_cutoff(cutoff_hz: f64, sample_rate_hz: f64) -> Result<(), FilterError> {
-    if cutoff_hz.is_finite() && sample_rate_hz.is_finite() && cutoff_hz > 0.0 && cutoff_hz < sample_rate_hz / 2.0 {
+    if cutoff_hz.is_finite()
+        && sample_rate_hz.is_finite()
+        && cutoff_hz > 0.0
+        && cutoff_hz < sample_rate_hz / 2.0
+    {
         Ok(())
     } else {
-        Err(FilterError::CutoffOutOfRange { cutoff_hz, sample_rate_hz })
+        Err(FilterError::CutoffOutOfRange {
+            cutoff_hz,
+            sample_rate_hz,
+        })
     }
 }
 
@@ -160,9 +178,16 @@ pub fn pad_length(samples: usize, cutoff_hz: f64, sample_rate_hz: f64) -> usize 
 /// Winter's zero-lag low-pass: `winter_dual_pass` run forward and backward with odd
 /// reflection of `pad_length` samples. Never panics: bad cutoffs, short or non-finite
 /// signals are errors.
-pub fn zero_lag_low_pass(x: &[f64], cutoff_hz: f64, sample_rate_hz: f64) -> Result<Vec<f64>, FilterError> {
+pub fn zero_lag_low_pass(
+    x: &[f64],
+    cutoff_hz: f64,
+    sample_rate_hz: f64,
+) -> Result<Vec<f64>, FilterError> {
     if x.len() < MIN_SAMPLES {
-        return Err(FilterError::TooShort { samples: x.len(), needed: MIN_SAMPLES });
+        return Err(FilterError::TooShort {
+            samples: x.len(),
+            needed: MIN_SAMPLES,
+        });
     }
     if let Some(index) = x.iter().position(|v| !v.is_finite()) {
         return Err(FilterError::NotFinite { index });
@@ -195,23 +220,40 @@ pub fn residual_analysis(x: &[f64], sample_rate_hz: f64) -> Result<ResidualAnaly
     for k in 0..STEPS {
         let fc = lo + (hi - lo) * k as f64 / (STEPS - 1) as f64;
         let y = zero_lag_low_pass(x, fc, sample_rate_hz)?;
-        let r = (x.iter().zip(&y).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / x.len() as f64).sqrt();
+        let r =
+            (x.iter().zip(&y).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / x.len() as f64).sqrt();
         residuals.push((fc, r));
     }
-    let tail: Vec<_> = residuals.iter().filter(|(f, _)| *f >= 0.2 * sample_rate_hz).copied().collect();
+    let tail: Vec<_> = residuals
+        .iter()
+        .filter(|(f, _)| *f >= 0.2 * sample_rate_hz)
+        .copied()
+        .collect();
     let n = tail.len() as f64;
-    let (mf, mr) = (tail.iter().map(|p| p.0).sum::<f64>() / n, tail.iter().map(|p| p.1).sum::<f64>() / n);
-    let slope = tail.iter().map(|p| (p.0 - mf) * (p.1 - mr)).sum::<f64>() / tail.iter().map(|p| (p.0 - mf).powi(2)).sum::<f64>();
+    let (mf, mr) = (
+        tail.iter().map(|p| p.0).sum::<f64>() / n,
+        tail.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let slope = tail.iter().map(|p| (p.0 - mf) * (p.1 - mr)).sum::<f64>()
+        / tail.iter().map(|p| (p.0 - mf).powi(2)).sum::<f64>();
     let noise_rms = (mr - slope * mf).max(0.0);
     let cutoff_hz = residuals
         .windows(2)
         .find(|w| w[0].1 >= noise_rms && w[1].1 <= noise_rms)
         .map(|w| {
             let ((f0, r0), (f1, r1)) = (w[0], w[1]);
-            if r0 == r1 { f0 } else { f0 + (f1 - f0) * (r0 - noise_rms) / (r0 - r1) }
+            if r0 == r1 {
+                f0
+            } else {
+                f0 + (f1 - f0) * (r0 - noise_rms) / (r0 - r1)
+            }
         })
         .unwrap_or(if residuals[0].1 <= noise_rms { lo } else { hi });
-    Ok(ResidualAnalysis { cutoff_hz, noise_rms, residuals })
+    Ok(ResidualAnalysis {
+        cutoff_hz,
+        noise_rms,
+        residuals,
+    })
 }
 
 #[cfg(test)]
@@ -223,7 +265,10 @@ mod tests {
         for (fc, fs) in [(2.0, 32.0), (6.0, 69.95), (2.0, 1000.0), (10.0, 25.0)] {
             let f = Biquad::winter_dual_pass(fc, fs).unwrap();
             let combined = f.gain(fc, fs).powi(2);
-            assert!((combined - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12, "{fc} {fs}: {combined}");
+            assert!(
+                (combined - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12,
+                "{fc} {fs}: {combined}"
+            );
             // Everywhere, the bilinear Butterworth's combined amplitude is exactly
             // 1 / (1 + (tan(pi f / fs) / K1)^4), K1 the warped single-pass cutoff; 1e-9 allows
             // for rounding in coefficients of order K1² (6e-5 at 2 Hz and 1 kHz).
@@ -231,7 +276,11 @@ mod tests {
             for r in [0.0, 0.25, 0.5, 1.5, 2.0, 3.0] {
                 let fr = (r * fc).min(0.49 * fs);
                 let expected = 1.0 / (1.0 + ((std::f64::consts::PI * fr / fs).tan() / k1).powi(4));
-                assert!((f.gain(fr, fs).powi(2) - expected).abs() < 1e-9, "{fc} {fs} {fr}: {} vs {expected}", f.gain(fr, fs).powi(2));
+                assert!(
+                    (f.gain(fr, fs).powi(2) - expected).abs() < 1e-9,
+                    "{fc} {fs} {fr}: {} vs {expected}",
+                    f.gain(fr, fs).powi(2)
+                );
             }
         }
         // Winter's rounded constant is this exact one.
@@ -247,12 +296,17 @@ mod tests {
     #[test]
     fn a_sinusoid_comes_out_scaled_by_the_combined_gain() {
         let (fs, fc, f0) = (200.0, 10.0, 10.0);
-        let x: Vec<f64> = (0..4000).map(|i| (std::f64::consts::TAU * f0 * i as f64 / fs).sin()).collect();
+        let x: Vec<f64> = (0..4000)
+            .map(|i| (std::f64::consts::TAU * f0 * i as f64 / fs).sin())
+            .collect();
         let y = zero_lag_low_pass(&x, fc, fs).unwrap();
         // Amplitude in the middle, away from edge effects: -3 dB (1/sqrt 2) to 1e-3, the
         // discretization error of reading a peak off 20 samples per period.
         let amp = y[1000..3000].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!((amp - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-3, "{amp}");
+        assert!(
+            (amp - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-3,
+            "{amp}"
+        );
     }
 
     #[test]
@@ -265,18 +319,34 @@ mod tests {
         // constant-state initial conditions remains, decayed over the padding.
         let x: Vec<f64> = (0..200).map(|i| 0.3 + 0.01 * i as f64).collect();
         let y = zero_lag_low_pass(&x, 2.0, 32.0).unwrap();
-        let worst = x.iter().zip(&y).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let worst = x
+            .iter()
+            .zip(&y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
         assert!(worst < 1e-6, "{worst}");
     }
 
     #[test]
     fn bad_inputs_are_errors() {
-        assert!(matches!(zero_lag_low_pass(&[1.0; 3], 2.0, 32.0), Err(FilterError::TooShort { .. })));
-        assert!(matches!(zero_lag_low_pass(&[1.0; 10], 16.0, 32.0), Err(FilterError::CutoffOutOfRange { .. })));
-        assert!(matches!(zero_lag_low_pass(&[1.0; 10], f64::NAN, 32.0), Err(FilterError::CutoffOutOfRange { .. })));
+        assert!(matches!(
+            zero_lag_low_pass(&[1.0; 3], 2.0, 32.0),
+            Err(FilterError::TooShort { .. })
+        ));
+        assert!(matches!(
+            zero_lag_low_pass(&[1.0; 10], 16.0, 32.0),
+            Err(FilterError::CutoffOutOfRange { .. })
+        ));
+        assert!(matches!(
+            zero_lag_low_pass(&[1.0; 10], f64::NAN, 32.0),
+            Err(FilterError::CutoffOutOfRange { .. })
+        ));
         let mut x = vec![1.0; 10];
         x[4] = f64::NAN;
-        assert_eq!(zero_lag_low_pass(&x, 2.0, 32.0), Err(FilterError::NotFinite { index: 4 }));
+        assert_eq!(
+            zero_lag_low_pass(&x, 2.0, 32.0),
+            Err(FilterError::NotFinite { index: 4 })
+        );
     }
 
     #[test]
@@ -287,7 +357,9 @@ mod tests {
         let mut seed = 12345u64;
         let x: Vec<f64> = (0..500)
             .map(|i| {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 let noise = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.02;
                 (std::f64::consts::TAU * i as f64 / fs).sin() + noise
             })

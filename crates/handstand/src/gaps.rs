@@ -15,7 +15,11 @@ pub struct FilledGap {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GapError {
     /// A run of `len` missing samples from frame `start`, longer than the limit.
-    TooLong { start: usize, len: usize, max: usize },
+    TooLong {
+        start: usize,
+        len: usize,
+        max: usize,
+    },
     /// Every sample is missing.
     AllMissing,
 }
@@ -23,7 +27,10 @@ pub enum GapError {
 impl fmt::Display for GapError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            GapError::TooLong { start, len, max } => write!(f, "{len} missing samples in a row from frame {start} (at most {max} are filled)"),
+            GapError::TooLong { start, len, max } => write!(
+                f,
+                "{len} missing samples in a row from frame {start} (at most {max} are filled)"
+            ),
             GapError::AllMissing => write!(f, "every sample is missing"),
         }
     }
@@ -34,7 +41,11 @@ impl std::error::Error for GapError {}
 /// Replaces runs of non-finite samples of at most `max_gap` frames: interior runs by linear
 /// interpolation in time between their neighbours, runs at either end by the nearest valid
 /// value. Returns the runs it filled.
-pub fn fill_gaps(time_s: &[f64], x: &mut [f64], max_gap: usize) -> Result<Vec<FilledGap>, GapError> {
+pub fn fill_gaps(
+    time_s: &[f64],
+    x: &mut [f64],
+    max_gap: usize,
+) -> Result<Vec<FilledGap>, GapError> {
     let n = x.len();
     let mut filled = Vec::new();
     let mut k = 0;
@@ -52,11 +63,17 @@ pub fn fill_gaps(time_s: &[f64], x: &mut [f64], max_gap: usize) -> Result<Vec<Fi
             return Err(GapError::AllMissing);
         }
         if len > max_gap {
-            return Err(GapError::TooLong { start, len, max: max_gap });
+            return Err(GapError::TooLong {
+                start,
+                len,
+                max: max_gap,
+            });
         }
         for j in start..k {
             x[j] = match (start.checked_sub(1), (k < n).then_some(k)) {
-                (Some(a), Some(b)) => x[a] + (x[b] - x[a]) * (time_s[j] - time_s[a]) / (time_s[b] - time_s[a]),
+                (Some(a), Some(b)) => {
+                    x[a] + (x[b] - x[a]) * (time_s[j] - time_s[a]) / (time_s[b] - time_s[a])
+                }
                 (Some(a), None) => x[a],
                 (None, Some(b)) => x[b],
                 (None, None) => unreachable!("len == n handled above"),
@@ -77,9 +94,26 @@ mod tests {
         let mut x = [f64::NAN, 1.0, f64::NAN, f64::NAN, 4.0, f64::NAN];
         let f = fill_gaps(&t, &mut x, 2).unwrap();
         assert_eq!(x, [1.0, 1.0, 2.0, 3.0, 4.0, 4.0]);
-        assert_eq!(f, vec![FilledGap { start: 0, len: 1 }, FilledGap { start: 2, len: 2 }, FilledGap { start: 5, len: 1 }]);
+        assert_eq!(
+            f,
+            vec![
+                FilledGap { start: 0, len: 1 },
+                FilledGap { start: 2, len: 2 },
+                FilledGap { start: 5, len: 1 }
+            ]
+        );
         let mut y = [1.0, f64::NAN, f64::NAN, f64::NAN, 2.0];
-        assert_eq!(fill_gaps(&t[..5], &mut y, 2), Err(GapError::TooLong { start: 1, len: 3, max: 2 }));
-        assert_eq!(fill_gaps(&t[..2], &mut [f64::NAN; 2], 5), Err(GapError::AllMissing));
+        assert_eq!(
+            fill_gaps(&t[..5], &mut y, 2),
+            Err(GapError::TooLong {
+                start: 1,
+                len: 3,
+                max: 2
+            })
+        );
+        assert_eq!(
+            fill_gaps(&t[..2], &mut [f64::NAN; 2], 5),
+            Err(GapError::AllMissing)
+        );
     }
 }

@@ -30,14 +30,21 @@ pub type JointLoads = [JointLoad; 3];
 
 /// Solves the Appendix's equations for one frame.
 #[inline]
-pub fn inverse_dynamics(model: &BodyModel, posture: &Posture, motion: &[LinkMotion; 3]) -> JointLoads {
+pub fn inverse_dynamics(
+    model: &BodyModel,
+    posture: &Posture,
+    motion: &[LinkMotion; 3],
+) -> JointLoads {
     let mut loads = [JointLoad::default(); 3];
     let mut distal = JointLoad::default();
     for i in (0..3).rev() {
         let (link, m) = (&model.links[i], &motion[i]);
         let (p, d) = posture.link_ends(i);
         let force_n = (m.com_accel - GRAVITY) * link.mass_kg + distal.force_n;
-        let torque_nm = link.inertia_kgm2 * m.alpha_rad_s2 + distal.torque_nm + (m.com - p).cross(force_n) + (d - m.com).cross(distal.force_n);
+        let torque_nm = link.inertia_kgm2 * m.alpha_rad_s2
+            + distal.torque_nm
+            + (m.com - p).cross(force_n)
+            + (d - m.com).cross(distal.force_n);
         distal = JointLoad { force_n, torque_nm };
         loads[i] = distal;
     }
@@ -54,14 +61,20 @@ mod tests {
 
     #[test]
     fn planche_posture_at_rest_needs_the_planche_torque() {
-        let model = Subject::new(70.0, dempster()).body_model([0.6, 0.55, 0.9]).unwrap();
+        let model = Subject::new(70.0, dempster())
+            .body_model([0.6, 0.55, 0.9])
+            .unwrap();
         let pi = std::f64::consts::PI;
         let (posture, motion) = chain_motion(&model, Vec2::ZERO, [1.2, pi, pi], [0.0; 3], [0.0; 3]);
         let loads = inverse_dynamics(&model, &posture, &motion);
         let [_, trunk, legs] = model.links;
-        let expected = -G_M_S2 * (trunk.mass_kg * trunk.com_m + legs.mass_kg * (trunk.length_m + legs.com_m));
+        let expected =
+            -G_M_S2 * (trunk.mass_kg * trunk.com_m + legs.mass_kg * (trunk.length_m + legs.com_m));
         assert!((loads[1].torque_nm - expected).abs() < 1e-9);
-        assert!(loads[1].torque_nm < 0.0, "the planche needs a clockwise (flexor) shoulder torque");
+        assert!(
+            loads[1].torque_nm < 0.0,
+            "the planche needs a clockwise (flexor) shoulder torque"
+        );
         // Hip holds the legs: -g m3 r3 with the legs horizontal behind.
         assert!((loads[2].torque_nm + G_M_S2 * legs.mass_kg * legs.com_m).abs() < 1e-9);
         // Wrist: T = g M x_cm.

@@ -33,7 +33,11 @@ pub struct Kinematics {
 impl Kinematics {
     /// The motion of the three links at frame `k`.
     pub fn link_motion(&self, k: usize) -> [LinkMotion; 3] {
-        [0, 1, 2].map(|i| LinkMotion { com: self.com[i][k], com_accel: self.com_accel[i][k], alpha_rad_s2: self.alpha_rad_s2[i][k] })
+        [0, 1, 2].map(|i| LinkMotion {
+            com: self.com[i][k],
+            com_accel: self.com_accel[i][k],
+            alpha_rad_s2: self.alpha_rad_s2[i][k],
+        })
     }
 }
 
@@ -48,10 +52,17 @@ pub fn kinematics(time_s: &[f64], postures: &[Posture], model: &BodyModel) -> Ki
         k.omega_rad_s[i] = first_derivative(time_s, &theta);
         k.alpha_rad_s2[i] = second_derivative(time_s, &theta);
         k.theta_rad[i] = theta;
-        let com: Vec<Vec2> = postures.iter().map(|p| link_center_of_mass(model, p, i)).collect();
+        let com: Vec<Vec2> = postures
+            .iter()
+            .map(|p| link_center_of_mass(model, p, i))
+            .collect();
         let ax = second_derivative(time_s, &com.iter().map(|c| c.x).collect::<Vec<_>>());
         let ay = second_derivative(time_s, &com.iter().map(|c| c.y).collect::<Vec<_>>());
-        k.com_accel[i] = ax.into_iter().zip(ay).map(|(x, y)| Vec2::new(x, y)).collect();
+        k.com_accel[i] = ax
+            .into_iter()
+            .zip(ay)
+            .map(|(x, y)| Vec2::new(x, y))
+            .collect();
         k.com[i] = com;
     }
     k
@@ -61,7 +72,13 @@ pub fn kinematics(time_s: &[f64], postures: &[Posture], model: &BodyModel) -> Ki
 /// velocities and accelerations: each CM's acceleration is the sum over the links before it
 /// of `alpha_j k x r_j - omega_j² r_j` along their lengths. For simulation and for tests
 /// that need kinematics free of differentiation error.
-pub fn chain_motion(model: &BodyModel, wrist: Vec2, theta: [f64; 3], omega: [f64; 3], alpha: [f64; 3]) -> (Posture, [LinkMotion; 3]) {
+pub fn chain_motion(
+    model: &BodyModel,
+    wrist: Vec2,
+    theta: [f64; 3],
+    omega: [f64; 3],
+    alpha: [f64; 3],
+) -> (Posture, [LinkMotion; 3]) {
     let lengths = model.links.map(|l| l.length_m);
     let posture = Posture::from_angles(wrist, theta, lengths);
     let accel_along = |j: usize, d: f64| {
@@ -91,12 +108,23 @@ mod tests {
     fn differentiated_kinematics_match_the_exact_chain_motion() {
         // A smooth motion sampled at 1 kHz: central differences are O(h²) = 1e-6 relative,
         // so 1e-3 m/s² and rad/s² bound the error with room to spare.
-        let model = Subject::new(65.0, dempster()).body_model([0.6, 0.55, 0.9]).unwrap();
-        let angle = |t: f64| [1.5 + 0.2 * t.sin(), 2.0 - 0.8 * t, 3.0 - 1.1 * (0.7 * t).sin()];
+        let model = Subject::new(65.0, dempster())
+            .body_model([0.6, 0.55, 0.9])
+            .unwrap();
+        let angle = |t: f64| {
+            [
+                1.5 + 0.2 * t.sin(),
+                2.0 - 0.8 * t,
+                3.0 - 1.1 * (0.7 * t).sin(),
+            ]
+        };
         let omega = |t: f64| [0.2 * t.cos(), -0.8, -0.77 * (0.7 * t).cos()];
         let alpha = |t: f64| [-0.2 * t.sin(), 0.0, 0.539 * (0.7 * t).sin()];
         let time: Vec<f64> = (0..2001).map(|i| i as f64 * 1e-3).collect();
-        let postures: Vec<Posture> = time.iter().map(|&t| Posture::from_angles(Vec2::ZERO, angle(t), [0.6, 0.55, 0.9])).collect();
+        let postures: Vec<Posture> = time
+            .iter()
+            .map(|&t| Posture::from_angles(Vec2::ZERO, angle(t), [0.6, 0.55, 0.9]))
+            .collect();
         let k = kinematics(&time, &postures, &model);
         for f in [1, 500, 1000, 1999] {
             let t = time[f];
@@ -106,7 +134,10 @@ mod tests {
                 assert!((k.omega_rad_s[i][f] - omega(t)[i]).abs() < 1e-3);
                 assert!((got[i].alpha_rad_s2 - exact[i].alpha_rad_s2).abs() < 1e-3);
                 assert!((got[i].com - exact[i].com).norm() < 1e-12);
-                assert!((got[i].com_accel - exact[i].com_accel).norm() < 1e-3, "frame {f} link {i}");
+                assert!(
+                    (got[i].com_accel - exact[i].com_accel).norm() < 1e-3,
+                    "frame {f} link {i}"
+                );
             }
         }
     }

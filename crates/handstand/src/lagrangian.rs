@@ -33,7 +33,11 @@ fn lever_arms(model: &BodyModel) -> [[f64; 3]; 3] {
     let mut a = [[0.0; 3]; 3];
     for (i, row) in a.iter_mut().enumerate() {
         for (j, v) in row.iter_mut().enumerate().take(i + 1) {
-            *v = if j < i { model.links[j].length_m } else { model.links[i].com_m };
+            *v = if j < i {
+                model.links[j].length_m
+            } else {
+                model.links[i].com_m
+            };
         }
     }
     a
@@ -44,7 +48,9 @@ fn coupling(model: &BodyModel) -> Matrix3 {
     let mut b = [[0.0; 3]; 3];
     for (j, row) in b.iter_mut().enumerate() {
         for (k, v) in row.iter_mut().enumerate() {
-            *v = (0..3).map(|i| model.links[i].mass_kg * a[i][j] * a[i][k]).sum();
+            *v = (0..3)
+                .map(|i| model.links[i].mass_kg * a[i][j] * a[i][k])
+                .sum();
         }
     }
     b
@@ -60,7 +66,12 @@ fn absolute_mass_matrix(model: &BodyModel, theta: Vector3) -> Matrix3 {
     let mut m = [[0.0; 3]; 3];
     for j in 0..3 {
         for k in 0..3 {
-            m[j][k] = b[j][k] * (theta[j] - theta[k]).cos() + if j == k { model.links[j].inertia_kgm2 } else { 0.0 };
+            m[j][k] = b[j][k] * (theta[j] - theta[k]).cos()
+                + if j == k {
+                    model.links[j].inertia_kgm2
+                } else {
+                    0.0
+                };
         }
     }
     m
@@ -89,29 +100,48 @@ pub fn mass_matrix(model: &BodyModel, q: Vector3) -> Matrix3 {
 pub fn velocity_terms(model: &BodyModel, q: Vector3, q_dot: Vector3) -> Vector3 {
     let (theta, omega) = (absolute_angles(q), absolute_angles(q_dot));
     let b = coupling(model);
-    to_relative([0, 1, 2].map(|j| (0..3).map(|k| b[j][k] * (theta[j] - theta[k]).sin() * omega[k].powi(2)).sum()))
+    to_relative([0, 1, 2].map(|j| {
+        (0..3)
+            .map(|k| b[j][k] * (theta[j] - theta[k]).sin() * omega[k].powi(2))
+            .sum()
+    }))
 }
 
 /// The gravity terms `G(q)`.
 pub fn gravity_terms(model: &BodyModel, q: Vector3) -> Vector3 {
     let theta = absolute_angles(q);
     let a = lever_arms(model);
-    to_relative([0, 1, 2].map(|j| G_M_S2 * theta[j].cos() * (0..3).map(|i| model.links[i].mass_kg * a[i][j]).sum::<f64>()))
+    to_relative([0, 1, 2].map(|j| {
+        G_M_S2
+            * theta[j].cos()
+            * (0..3)
+                .map(|i| model.links[i].mass_kg * a[i][j])
+                .sum::<f64>()
+    }))
 }
 
 /// The joint torques `tau = M(q) q'' + C(q, q') q' + G(q)`.
 pub fn joint_torques(model: &BodyModel, q: Vector3, q_dot: Vector3, q_ddot: Vector3) -> Vector3 {
-    let (m, c, g) = (mass_matrix(model, q), velocity_terms(model, q, q_dot), gravity_terms(model, q));
+    let (m, c, g) = (
+        mass_matrix(model, q),
+        velocity_terms(model, q, q_dot),
+        gravity_terms(model, q),
+    );
     [0, 1, 2].map(|j| (0..3).map(|k| m[j][k] * q_ddot[k]).sum::<f64>() + c[j] + g[j])
 }
 
 /// Forward dynamics: `q'' = M(q)^-1 (tau - C q' - G)`, by Cramer's rule (M is symmetric
 /// positive definite, so the determinant is positive).
 pub fn forward_dynamics(model: &BodyModel, q: Vector3, q_dot: Vector3, tau: Vector3) -> Vector3 {
-    let (m, c, g) = (mass_matrix(model, q), velocity_terms(model, q, q_dot), gravity_terms(model, q));
+    let (m, c, g) = (
+        mass_matrix(model, q),
+        velocity_terms(model, q, q_dot),
+        gravity_terms(model, q),
+    );
     let rhs = [0, 1, 2].map(|j| tau[j] - c[j] - g[j]);
     let det = |a: &Matrix3| {
-        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
             + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
     };
     let d = det(&m);
@@ -127,14 +157,19 @@ pub fn forward_dynamics(model: &BodyModel, q: Vector3, q_dot: Vector3, tau: Vect
 /// Kinetic energy `1/2 q'^T M(q) q'`, J.
 pub fn kinetic_energy(model: &BodyModel, q: Vector3, q_dot: Vector3) -> f64 {
     let m = mass_matrix(model, q);
-    0.5 * (0..3).map(|j| (0..3).map(|k| q_dot[j] * m[j][k] * q_dot[k]).sum::<f64>()).sum::<f64>()
+    0.5 * (0..3)
+        .map(|j| (0..3).map(|k| q_dot[j] * m[j][k] * q_dot[k]).sum::<f64>())
+        .sum::<f64>()
 }
 
 /// Potential energy `g sum_i m_i y_i` with the wrist at height 0, J.
 pub fn potential_energy(model: &BodyModel, q: Vector3) -> f64 {
     let theta = absolute_angles(q);
     let a = lever_arms(model);
-    G_M_S2 * (0..3).map(|i| model.links[i].mass_kg * (0..3).map(|j| a[i][j] * theta[j].sin()).sum::<f64>()).sum::<f64>()
+    G_M_S2
+        * (0..3)
+            .map(|i| model.links[i].mass_kg * (0..3).map(|j| a[i][j] * theta[j].sin()).sum::<f64>())
+            .sum::<f64>()
 }
 
 #[cfg(test)]
@@ -143,7 +178,9 @@ mod tests {
     use crate::segments::{dempster, Subject};
 
     fn model() -> BodyModel {
-        Subject::new(70.0, dempster()).body_model([0.6, 0.55, 0.9]).unwrap()
+        Subject::new(70.0, dempster())
+            .body_model([0.6, 0.55, 0.9])
+            .unwrap()
     }
 
     #[test]
@@ -160,7 +197,12 @@ mod tests {
 
     #[test]
     fn forward_then_inverse_returns_the_torques() {
-        let (md, q, qd, tau) = (model(), [1.4, -2.1, 0.9], [0.3, -0.5, 1.1], [12.0, -80.0, 30.0]);
+        let (md, q, qd, tau) = (
+            model(),
+            [1.4, -2.1, 0.9],
+            [0.3, -0.5, 1.1],
+            [12.0, -80.0, 30.0],
+        );
         let qdd = forward_dynamics(&md, q, qd, tau);
         let back = joint_torques(&md, q, qd, qdd);
         for j in 0..3 {
@@ -178,7 +220,8 @@ mod tests {
         let e0 = energy(q, qd);
         let h = 1e-4;
         let f = |q: Vector3, qd: Vector3| (qd, forward_dynamics(&md, q, qd, [0.0; 3]));
-        let add = |a: Vector3, b: Vector3, s: f64| [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]];
+        let add =
+            |a: Vector3, b: Vector3, s: f64| [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]];
         for _ in 0..10_000 {
             let (k1q, k1v) = f(q, qd);
             let (k2q, k2v) = f(add(q, k1q, h / 2.0), add(qd, k1v, h / 2.0));
@@ -189,7 +232,14 @@ mod tests {
                 qd[j] += h / 6.0 * (k1v[j] + 2.0 * k2v[j] + 2.0 * k3v[j] + k4v[j]);
             }
         }
-        assert!(qd.iter().any(|v| v.abs() > 0.5), "the pendulum should have moved");
-        assert!((energy(q, qd) - e0).abs() < 1e-6, "{} vs {e0}", energy(q, qd));
+        assert!(
+            qd.iter().any(|v| v.abs() > 0.5),
+            "the pendulum should have moved"
+        );
+        assert!(
+            (energy(q, qd) - e0).abs() < 1e-6,
+            "{} vs {e0}",
+            energy(q, qd)
+        );
     }
 }

@@ -19,18 +19,19 @@
 //! println!("shoulder torque at frame 10: {:.1} N m", a.frames[10].loads[1].torque_nm);
 //! ```
 
-pub mod vec2;
-pub mod segments;
-pub mod posture;
-pub mod gaps;
-pub mod filter;
-pub mod differentiation;
-pub mod kinematics;
-pub mod center_of_mass;
-pub mod inverse_dynamics;
-pub mod lagrangian;
-pub mod balance;
-pub mod phases;
-pub mod profiles;
-pub mod synthesis;
 pub mod analysis;
+pub mod balance;
+pub mod center_of_mass;
+pub mod differentiation;
+pub mod filter;
+pub mod gaps;
+pub mod inverse_dynamics;
+pub mod kinematics;
+pub mod lagrangian;
+pub mod phases;
+pub mod posture;
+pub mod profiles;
+pub mod segments;
+pub mod study;
+pub mod synthesis;
+pub mod vec2;

@@ -40,7 +40,12 @@ pub struct PhaseOptions {
 
 impl Default for PhaseOptions {
     fn default() -> Self {
-        PhaseOptions { threshold: 0.05, ip_time_s: None, ghjf_time_s: None, fp_time_s: None }
+        PhaseOptions {
+            threshold: 0.05,
+            ip_time_s: None,
+            ghjf_time_s: None,
+            fp_time_s: None,
+        }
     }
 }
 
@@ -79,7 +84,11 @@ pub const MIN_PEAK_SPEED_RAD_S: f64 = 0.05;
 
 fn nearest_frame(time_s: &[f64], t: f64, event: &'static str) -> Result<usize, PhaseError> {
     let (first, last) = (time_s[0], time_s[time_s.len() - 1]);
-    let half_step = if time_s.len() > 1 { 0.5 * (last - first) / (time_s.len() - 1) as f64 } else { 0.0 };
+    let half_step = if time_s.len() > 1 {
+        0.5 * (last - first) / (time_s.len() - 1) as f64
+    } else {
+        0.0
+    };
     if !t.is_finite() || t < first - half_step || t > last + half_step {
         return Err(PhaseError::TimeOutsideTrial { event, time_s: t });
     }
@@ -87,7 +96,13 @@ fn nearest_frame(time_s: &[f64], t: f64, event: &'static str) -> Result<usize, P
     Ok(match k {
         0 => 0,
         k if k == time_s.len() => k - 1,
-        k => if t - time_s[k - 1] <= time_s[k] - t { k - 1 } else { k },
+        k => {
+            if t - time_s[k - 1] <= time_s[k] - t {
+                k - 1
+            } else {
+                k
+            }
+        }
     })
 }
 
@@ -110,26 +125,45 @@ fn sustained_motion(time_s: &[f64], speed: &[f64], threshold: f64) -> (usize, us
         }
         runs.push((start, k - 1));
     }
-    let long: Vec<_> = runs.iter().filter(|(a, b)| time_s[*b] - time_s[*a] >= MIN_MOVING_S).collect();
+    let long: Vec<_> = runs
+        .iter()
+        .filter(|(a, b)| time_s[*b] - time_s[*a] >= MIN_MOVING_S)
+        .collect();
     match (long.first(), long.last()) {
         (Some(f), Some(l)) => (f.0, l.1),
-        _ => runs.iter().copied().max_by_key(|(a, b)| b - a).unwrap_or((0, speed.len() - 1)),
+        _ => runs
+            .iter()
+            .copied()
+            .max_by_key(|(a, b)| b - a)
+            .unwrap_or((0, speed.len() - 1)),
     }
 }
 
 /// Finds IP, GHJF and FP. `omega_trunk` and `omega_legs` are omega2 and omega3 (rad/s),
 /// `hip_angle` the hip joint angle (any unit), all one entry per frame.
-pub fn detect_phases(time_s: &[f64], omega_trunk: &[f64], omega_legs: &[f64], hip_angle: &[f64], opts: &PhaseOptions) -> Result<Phases, PhaseError> {
+pub fn detect_phases(
+    time_s: &[f64],
+    omega_trunk: &[f64],
+    omega_legs: &[f64],
+    hip_angle: &[f64],
+    opts: &PhaseOptions,
+) -> Result<Phases, PhaseError> {
     if !(opts.threshold > 0.0 && opts.threshold < 1.0) {
         return Err(PhaseError::BadThreshold(opts.threshold));
     }
-    let speed: Vec<f64> = omega_trunk.iter().zip(omega_legs).map(|(a, b)| a.abs().max(b.abs())).collect();
+    let speed: Vec<f64> = omega_trunk
+        .iter()
+        .zip(omega_legs)
+        .map(|(a, b)| a.abs().max(b.abs()))
+        .collect();
     let need_auto = opts.ip_time_s.is_none() || opts.fp_time_s.is_none();
     let (mut ip, mut fp) = (0, speed.len().saturating_sub(1));
     if need_auto {
         let peak = speed.iter().copied().fold(0.0, f64::max);
         if !(peak >= MIN_PEAK_SPEED_RAD_S) {
-            return Err(PhaseError::NoMovement { peak_rad_s: if peak.is_finite() { peak } else { 0.0 } });
+            return Err(PhaseError::NoMovement {
+                peak_rad_s: if peak.is_finite() { peak } else { 0.0 },
+            });
         }
         let threshold = opts.threshold * peak;
         let (first, last) = sustained_motion(time_s, &speed, threshold);
@@ -159,11 +193,21 @@ pub fn detect_phases(time_s: &[f64], omega_trunk: &[f64], omega_legs: &[f64], hi
     }
     let ghjf = match opts.ghjf_time_s {
         Some(t) => nearest_frame(time_s, t, "GHJF")?,
-        None if ip <= fp => (ip..=fp).fold(ip, |best, k| if hip_angle[k] < hip_angle[best] { k } else { best }),
+        None if ip <= fp => (ip..=fp).fold(ip, |best, k| {
+            if hip_angle[k] < hip_angle[best] {
+                k
+            } else {
+                best
+            }
+        }),
         None => ip,
     };
     if !(ip < ghjf && ghjf < fp) {
-        return Err(PhaseError::OutOfOrder { ip: time_s[ip], ghjf: time_s[ghjf], fp: time_s[fp.min(time_s.len() - 1)] });
+        return Err(PhaseError::OutOfOrder {
+            ip: time_s[ip],
+            ghjf: time_s[ghjf],
+            fp: time_s[fp.min(time_s.len() - 1)],
+        });
     }
     Ok(Phases { ip, ghjf, fp })
 }
@@ -180,7 +224,11 @@ pub struct Timing {
 pub fn timing(time_s: &[f64], p: &Phases) -> Timing {
     let total = time_s[p.fp] - time_s[p.ip];
     let before = time_s[p.ghjf] - time_s[p.ip];
-    Timing { total_time_s: total, pct_ip_to_ghjf: 100.0 * before / total, pct_ghjf_to_fp: 100.0 * (total - before) / total }
+    Timing {
+        total_time_s: total,
+        pct_ip_to_ghjf: 100.0 * before / total,
+        pct_ghjf_to_fp: 100.0 * (total - before) / total,
+    }
 }
 
 #[cfg(test)]
@@ -190,7 +238,16 @@ mod tests {
     /// Rest until 1 s, a smooth bump of speed to 4 s, rest after; hip smallest at 2 s.
     fn press() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let t: Vec<f64> = (0..=160).map(|k| k as f64 / 32.0).collect();
-        let w = t.iter().map(|&s| if s > 1.0 && s < 4.0 { -(std::f64::consts::PI * (s - 1.0) / 3.0).sin().powi(2) } else { 0.0 }).collect();
+        let w = t
+            .iter()
+            .map(|&s| {
+                if s > 1.0 && s < 4.0 {
+                    -(std::f64::consts::PI * (s - 1.0) / 3.0).sin().powi(2)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         let h = t.iter().map(|&s| 1.0 + (s - 2.0).powi(2)).collect();
         (t, w, h)
     }
@@ -200,22 +257,51 @@ mod tests {
         let (t, w, h) = press();
         let p = detect_phases(&t, &w, &vec![0.0; t.len()], &h, &PhaseOptions::default()).unwrap();
         // Frames 32 (t = 1 s) and 128 (t = 4 s) have zero speed: the movement is 33 to 127.
-        assert_eq!(p, Phases { ip: 33, ghjf: 64, fp: 127 });
+        assert_eq!(
+            p,
+            Phases {
+                ip: 33,
+                ghjf: 64,
+                fp: 127
+            }
+        );
         let tm = timing(&t, &p);
-        assert!((tm.total_time_s - 94.0 / 32.0).abs() < 1e-12 && (tm.pct_ip_to_ghjf - 100.0 * 31.0 / 94.0).abs() < 1e-9);
+        assert!(
+            (tm.total_time_s - 94.0 / 32.0).abs() < 1e-12
+                && (tm.pct_ip_to_ghjf - 100.0 * 31.0 / 94.0).abs() < 1e-9
+        );
     }
 
     #[test]
     fn times_override_and_are_checked() {
         let (t, w, h) = press();
-        let o = PhaseOptions { ip_time_s: Some(0.5), fp_time_s: Some(4.51), ..Default::default() };
+        let o = PhaseOptions {
+            ip_time_s: Some(0.5),
+            fp_time_s: Some(4.51),
+            ..Default::default()
+        };
         let p = detect_phases(&t, &w, &w, &h, &o).unwrap();
         assert_eq!((p.ip, p.fp), (16, 144));
-        let o = PhaseOptions { ip_time_s: Some(9.0), ..Default::default() };
-        assert!(matches!(detect_phases(&t, &w, &w, &h, &o), Err(PhaseError::TimeOutsideTrial { .. })));
-        let o = PhaseOptions { ghjf_time_s: Some(4.2), ..Default::default() };
-        assert!(matches!(detect_phases(&t, &w, &w, &h, &o), Err(PhaseError::OutOfOrder { .. })));
+        let o = PhaseOptions {
+            ip_time_s: Some(9.0),
+            ..Default::default()
+        };
+        assert!(matches!(
+            detect_phases(&t, &w, &w, &h, &o),
+            Err(PhaseError::TimeOutsideTrial { .. })
+        ));
+        let o = PhaseOptions {
+            ghjf_time_s: Some(4.2),
+            ..Default::default()
+        };
+        assert!(matches!(
+            detect_phases(&t, &w, &w, &h, &o),
+            Err(PhaseError::OutOfOrder { .. })
+        ));
         let z = vec![0.0; t.len()];
-        assert!(matches!(detect_phases(&t, &z, &z, &h, &PhaseOptions::default()), Err(PhaseError::NoMovement { .. })));
+        assert!(matches!(
+            detect_phases(&t, &z, &z, &h, &PhaseOptions::default()),
+            Err(PhaseError::NoMovement { .. })
+        ));
     }
 }

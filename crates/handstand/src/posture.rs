@@ -21,7 +21,12 @@ impl Posture {
     }
 
     pub fn from_joints(j: [Vec2; 4]) -> Self {
-        Posture { wrist: j[0], shoulder: j[1], hip: j[2], ankle: j[3] }
+        Posture {
+            wrist: j[0],
+            shoulder: j[1],
+            hip: j[2],
+            ankle: j[3],
+        }
     }
 
     /// Link `i`'s chain-proximal and distal joint centres (0 = arms, 1 = trunk, 2 = legs).
@@ -56,7 +61,12 @@ impl Posture {
         let shoulder = wrist + Vec2::from_angle(theta_rad[0]) * lengths_m[0];
         let hip = shoulder + Vec2::from_angle(theta_rad[1]) * lengths_m[1];
         let ankle = hip + Vec2::from_angle(theta_rad[2]) * lengths_m[2];
-        Posture { wrist, shoulder, hip, ankle }
+        Posture {
+            wrist,
+            shoulder,
+            hip,
+            ankle,
+        }
     }
 }
 
@@ -117,12 +127,20 @@ mod tests {
         assert!((h[0] - FRAC_PI_2).abs() < 1e-12);
         let hs = Posture::from_angles(Vec2::ZERO, [FRAC_PI_2; 3], [0.6, 0.5, 0.9]);
         let [t1, t2, t3] = hs.segment_angles();
-        assert!((shoulder_angle(t1, t2) - PI).abs() < 1e-12 && (hip_angle(t2, t3) - PI).abs() < 1e-12);
+        assert!(
+            (shoulder_angle(t1, t2) - PI).abs() < 1e-12 && (hip_angle(t2, t3) - PI).abs() < 1e-12
+        );
     }
 
     #[test]
     fn unwrap_and_shift_make_continuous_series() {
-        let mut a: Vec<f64> = (0..50).map(|i| (-0.2 * i as f64 + PI).sin().atan2((-0.2 * i as f64 + PI).cos())).collect();
+        let mut a: Vec<f64> = (0..50)
+            .map(|i| {
+                (-0.2 * i as f64 + PI)
+                    .sin()
+                    .atan2((-0.2 * i as f64 + PI).cos())
+            })
+            .collect();
         unwrap(&mut a);
         for w in a.windows(2) {
             assert!((w[1] - w[0] + 0.2).abs() < 1e-12);

@@ -16,7 +16,9 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Profile {
     /// Constant velocity between keys, with smoothstep edges at most `edge_s` wide.
-    ConstantVelocity { edge_s: f64 },
+    ConstantVelocity {
+        edge_s: f64,
+    },
     MinimumJerk,
 }
 
@@ -31,7 +33,10 @@ pub enum ProfileError {
 impl fmt::Display for ProfileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ProfileError::BadKnots => write!(f, "key times must increase strictly, with at least two keys"),
+            ProfileError::BadKnots => write!(
+                f,
+                "key times must increase strictly, with at least two keys"
+            ),
             ProfileError::Singular => write!(f, "the curve's equations are singular"),
         }
     }
@@ -50,7 +55,10 @@ pub struct Curve {
 #[derive(Clone, Debug, PartialEq)]
 enum Shape {
     /// Edge j starts at `edges[j].0`, is `edges[j].1` wide; plateau velocities per segment.
-    Plateaus { edges: Vec<(f64, f64)>, velocity: Vec<f64> },
+    Plateaus {
+        edges: Vec<(f64, f64)>,
+        velocity: Vec<f64>,
+    },
     /// Quintic coefficients per segment in `tau = t - knot`.
     Quintics(Vec<[f64; 6]>),
 }
@@ -59,7 +67,9 @@ enum Shape {
 fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Result<Vec<f64>, ProfileError> {
     let n = b.len();
     for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs())).ok_or(ProfileError::Singular)?;
+        let pivot = (col..n)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .ok_or(ProfileError::Singular)?;
         if a[pivot][col].abs() < 1e-300 {
             return Err(ProfileError::Singular);
         }
@@ -107,14 +117,22 @@ fn smoothstep_integral(u: f64) -> f64 {
 
 impl Curve {
     pub fn new(profile: Profile, knots: &[f64], values: &[f64]) -> Result<Curve, ProfileError> {
-        if knots.len() < 2 || knots.len() != values.len() || knots.windows(2).any(|w| !(w[1] > w[0])) || knots.iter().chain(values).any(|v| !v.is_finite()) {
+        if knots.len() < 2
+            || knots.len() != values.len()
+            || knots.windows(2).any(|w| !(w[1] > w[0]))
+            || knots.iter().chain(values).any(|v| !v.is_finite())
+        {
             return Err(ProfileError::BadKnots);
         }
         let shape = match profile {
             Profile::ConstantVelocity { edge_s } => Self::plateaus(knots, values, edge_s)?,
             Profile::MinimumJerk => Self::quintics(knots, values)?,
         };
-        Ok(Curve { knots: knots.to_vec(), values: values.to_vec(), shape })
+        Ok(Curve {
+            knots: knots.to_vec(),
+            values: values.to_vec(),
+            shape,
+        })
     }
 
     fn plateaus(knots: &[f64], values: &[f64], edge_s: f64) -> Result<Shape, ProfileError> {
@@ -133,7 +151,8 @@ impl Curve {
         edges.push((knots[n] - w, w));
         // Velocity = sum_k c_k (s_k(t) - s_{k+1}(t)), so position - x0 = sum_k c_k (I_k - I_{k+1})
         // with I_j(t) = w_j P((t - e_j) / w_j). Match every key value.
-        let integral = |j: usize, t: f64| edges[j].1 * smoothstep_integral((t - edges[j].0) / edges[j].1);
+        let integral =
+            |j: usize, t: f64| edges[j].1 * smoothstep_integral((t - edges[j].0) / edges[j].1);
         let mut a = vec![vec![0.0; n]; n];
         let mut b = vec![0.0; n];
         for row in 0..n {
@@ -143,7 +162,10 @@ impl Curve {
             }
             b[row] = values[row + 1] - values[0];
         }
-        Ok(Shape::Plateaus { edges, velocity: solve(a, b)? })
+        Ok(Shape::Plateaus {
+            edges,
+            velocity: solve(a, b)?,
+        })
     }
 
     fn quintics(knots: &[f64], values: &[f64]) -> Result<Shape, ProfileError> {
@@ -190,7 +212,20 @@ impl Curve {
             }
         }
         let x = solve(a, b)?;
-        Ok(Shape::Quintics((0..n).map(|k| [x[6 * k], x[6 * k + 1], x[6 * k + 2], x[6 * k + 3], x[6 * k + 4], x[6 * k + 5]]).collect()))
+        Ok(Shape::Quintics(
+            (0..n)
+                .map(|k| {
+                    [
+                        x[6 * k],
+                        x[6 * k + 1],
+                        x[6 * k + 2],
+                        x[6 * k + 3],
+                        x[6 * k + 4],
+                        x[6 * k + 5],
+                    ]
+                })
+                .collect(),
+        ))
     }
 
     /// Value, first and second derivative at `t`.
@@ -209,17 +244,25 @@ impl Curve {
                     let (e0, e1) = (edges[k], edges[k + 1]);
                     let (s0, ds0) = smoothstep((t - e0.0) / e0.1);
                     let (s1, ds1) = smoothstep((t - e1.0) / e1.1);
-                    x += c * (e0.1 * smoothstep_integral((t - e0.0) / e0.1) - e1.1 * smoothstep_integral((t - e1.0) / e1.1));
+                    x += c
+                        * (e0.1 * smoothstep_integral((t - e0.0) / e0.1)
+                            - e1.1 * smoothstep_integral((t - e1.0) / e1.1));
                     v += c * (s0 - s1);
                     acc += c * (ds0 / e0.1 - ds1 / e1.1);
                 }
                 (x, v, acc)
             }
             Shape::Quintics(coef) => {
-                let k = self.knots.partition_point(|&x| x <= t).saturating_sub(1).min(coef.len() - 1);
+                let k = self
+                    .knots
+                    .partition_point(|&x| x <= t)
+                    .saturating_sub(1)
+                    .min(coef.len() - 1);
                 let (c, tau) = (&coef[k], t - self.knots[k]);
                 let x = c.iter().rev().fold(0.0, |acc, &ci| acc * tau + ci);
-                let v = c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
+                let v = c[1]
+                    + tau
+                        * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
                 let a = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]));
                 (x, v, a)
             }
@@ -236,7 +279,11 @@ mod tests {
 
     fn check_passes_through_keys_from_rest(c: &Curve) {
         for (t, x) in KNOTS.iter().zip(VALUES) {
-            assert!((c.eval(*t).0 - x).abs() < 1e-12, "at {t}: {} vs {x}", c.eval(*t).0);
+            assert!(
+                (c.eval(*t).0 - x).abs() < 1e-12,
+                "at {t}: {} vs {x}",
+                c.eval(*t).0
+            );
         }
         for t in [KNOTS[0], KNOTS[3]] {
             let (_, v, a) = c.eval(t);
@@ -277,13 +324,25 @@ mod tests {
         // One segment from rest to rest is the classic 10-15-6 polynomial.
         let single = Curve::new(Profile::MinimumJerk, &[0.0, 2.0], &[0.0, 1.0]).unwrap();
         let u: f64 = 0.3;
-        assert!((single.eval(0.6).0 - (10.0 * u.powi(3) - 15.0 * u.powi(4) + 6.0 * u.powi(5))).abs() < 1e-12);
+        assert!(
+            (single.eval(0.6).0 - (10.0 * u.powi(3) - 15.0 * u.powi(4) + 6.0 * u.powi(5))).abs()
+                < 1e-12
+        );
     }
 
     #[test]
     fn bad_knots_are_errors() {
-        assert_eq!(Curve::new(Profile::MinimumJerk, &[0.0], &[1.0]), Err(ProfileError::BadKnots));
-        assert_eq!(Curve::new(Profile::MinimumJerk, &[0.0, 0.0], &[1.0, 2.0]), Err(ProfileError::BadKnots));
-        assert_eq!(Curve::new(Profile::MinimumJerk, &[0.0, f64::NAN], &[1.0, 2.0]), Err(ProfileError::BadKnots));
+        assert_eq!(
+            Curve::new(Profile::MinimumJerk, &[0.0], &[1.0]),
+            Err(ProfileError::BadKnots)
+        );
+        assert_eq!(
+            Curve::new(Profile::MinimumJerk, &[0.0, 0.0], &[1.0, 2.0]),
+            Err(ProfileError::BadKnots)
+        );
+        assert_eq!(
+            Curve::new(Profile::MinimumJerk, &[0.0, f64::NAN], &[1.0, 2.0]),
+            Err(ProfileError::BadKnots)
+        );
     }
 }

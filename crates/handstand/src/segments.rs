@@ -130,7 +130,11 @@ pub struct PlacedSegment {
 /// then expresses the result as table fractions.
 pub fn compose_link(parts: &[PlacedSegment], link_length_m: f64) -> LinkFractions {
     let mass: f64 = parts.iter().map(|p| p.mass_fraction).sum();
-    let com = parts.iter().map(|p| p.mass_fraction * p.com_from_link_start_m).sum::<f64>() / mass;
+    let com = parts
+        .iter()
+        .map(|p| p.mass_fraction * p.com_from_link_start_m)
+        .sum::<f64>()
+        / mass;
     let inertia: f64 = parts
         .iter()
         .map(|p| p.mass_fraction * (p.gyration_m.powi(2) + (p.com_from_link_start_m - com).powi(2)))
@@ -171,7 +175,12 @@ struct DeLevaSex {
 }
 
 fn seg(mass_pct: f64, com_pct: f64, transverse_gyration_pct: f64, length_mm: f64) -> DeLevaSegment {
-    DeLevaSegment { mass_pct, com_pct, transverse_gyration_pct, length_mm }
+    DeLevaSegment {
+        mass_pct,
+        com_pct,
+        transverse_gyration_pct,
+        length_mm,
+    }
 }
 
 /// Lumps de Leva's segments into the model's three links.
@@ -191,7 +200,11 @@ fn de_leva_links(s: &DeLevaSex) -> [LinkFractions; 3] {
     let arm_length = len(&s.forearm) + len(&s.upper_arm);
     let arms = compose_link(
         &[
-            PlacedSegment { mass_fraction: 2.0 * m(&s.hand), com_from_link_start_m: 0.0, gyration_m: s.hand.gyration_m() },
+            PlacedSegment {
+                mass_fraction: 2.0 * m(&s.hand),
+                com_from_link_start_m: 0.0,
+                gyration_m: s.hand.gyration_m(),
+            },
             PlacedSegment {
                 mass_fraction: 2.0 * m(&s.forearm),
                 com_from_link_start_m: (1.0 - s.forearm.com_pct / 100.0) * len(&s.forearm),
@@ -199,7 +212,8 @@ fn de_leva_links(s: &DeLevaSex) -> [LinkFractions; 3] {
             },
             PlacedSegment {
                 mass_fraction: 2.0 * m(&s.upper_arm),
-                com_from_link_start_m: len(&s.forearm) + (1.0 - s.upper_arm.com_pct / 100.0) * len(&s.upper_arm),
+                com_from_link_start_m: len(&s.forearm)
+                    + (1.0 - s.upper_arm.com_pct / 100.0) * len(&s.upper_arm),
                 gyration_m: s.upper_arm.gyration_m(),
             },
         ],
@@ -235,14 +249,21 @@ fn de_leva_links(s: &DeLevaSex) -> [LinkFractions; 3] {
                 com_from_link_start_m: len(&s.thigh) + s.shank.com_pct / 100.0 * len(&s.shank),
                 gyration_m: s.shank.gyration_m(),
             },
-            PlacedSegment { mass_fraction: 2.0 * m(&s.foot), com_from_link_start_m: leg_length, gyration_m: s.foot.gyration_m() },
+            PlacedSegment {
+                mass_fraction: 2.0 * m(&s.foot),
+                com_from_link_start_m: leg_length,
+                gyration_m: s.foot.gyration_m(),
+            },
         ],
         leg_length,
     );
     // de Leva's percentages sum to 100 % over the whole body; renormalize the three links so
     // that a subject's link masses add up to the body mass exactly.
     let total = arms.mass + trunk.mass + legs.mass;
-    [arms, trunk, legs].map(|l| LinkFractions { mass: l.mass / total, ..l })
+    [arms, trunk, legs].map(|l| LinkFractions {
+        mass: l.mass / total,
+        ..l
+    })
 }
 
 const DE_LEVA_SOURCE_PREFIX: &str = "de Leva (1996), Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters, J. Biomech. 29(9):1223-1230, Table 4 (transverse radii), lumped into three links";
@@ -275,12 +296,20 @@ fn de_leva_female_segments() -> DeLevaSex {
 
 /// de Leva (1996), male.
 pub fn de_leva_male() -> SegmentTable {
-    SegmentTable { name: "de_leva_male", source: DE_LEVA_SOURCE_PREFIX, links: de_leva_links(&de_leva_male_segments()) }
+    SegmentTable {
+        name: "de_leva_male",
+        source: DE_LEVA_SOURCE_PREFIX,
+        links: de_leva_links(&de_leva_male_segments()),
+    }
 }
 
 /// de Leva (1996), female.
 pub fn de_leva_female() -> SegmentTable {
-    SegmentTable { name: "de_leva_female", source: DE_LEVA_SOURCE_PREFIX, links: de_leva_links(&de_leva_female_segments()) }
+    SegmentTable {
+        name: "de_leva_female",
+        source: DE_LEVA_SOURCE_PREFIX,
+        links: de_leva_links(&de_leva_female_segments()),
+    }
 }
 
 /// The names `table_by_name` accepts.
@@ -341,7 +370,11 @@ fn positive(what: String, value: f64) -> Result<f64, SegmentError> {
 
 impl Subject {
     pub fn new(mass_kg: f64, table: SegmentTable) -> Self {
-        Subject { mass_kg, table, overrides: [LinkOverrides::default(); 3] }
+        Subject {
+            mass_kg,
+            table,
+            overrides: [LinkOverrides::default(); 3],
+        }
     }
 
     /// Scales the table to this subject. `lengths_m` are the link lengths measured from the
@@ -349,7 +382,12 @@ impl Subject {
     /// gyration unless the inertia is overridden too.
     pub fn body_model(&self, lengths_m: [f64; 3]) -> Result<BodyModel, SegmentError> {
         positive("mass_kg".into(), self.mass_kg)?;
-        let mut links = [Link { mass_kg: 0.0, length_m: 0.0, com_m: 0.0, inertia_kgm2: 0.0 }; 3];
+        let mut links = [Link {
+            mass_kg: 0.0,
+            length_m: 0.0,
+            com_m: 0.0,
+            inertia_kgm2: 0.0,
+        }; 3];
         for id in LinkId::ALL {
             let i = id.index();
             let (o, f) = (&self.overrides[i], &self.table.links[i]);
@@ -358,10 +396,22 @@ impl Subject {
             let mass_kg = positive(key("mass_kg"), o.mass_kg.unwrap_or(f.mass * self.mass_kg))?;
             let com_m = o.com_m.unwrap_or(f.com * length_m);
             if !com_m.is_finite() {
-                return Err(SegmentError::NotPositive { what: key("com_m"), value: com_m });
+                return Err(SegmentError::NotPositive {
+                    what: key("com_m"),
+                    value: com_m,
+                });
             }
-            let inertia_kgm2 = positive(key("inertia_kgm2"), o.inertia_kgm2.unwrap_or(mass_kg * (f.gyration * length_m).powi(2)))?;
-            links[i] = Link { mass_kg, length_m, com_m, inertia_kgm2 };
+            let inertia_kgm2 = positive(
+                key("inertia_kgm2"),
+                o.inertia_kgm2
+                    .unwrap_or(mass_kg * (f.gyration * length_m).powi(2)),
+            )?;
+            links[i] = Link {
+                mass_kg,
+                length_m,
+                com_m,
+                inertia_kgm2,
+            };
         }
         Ok(BodyModel { links })
     }
@@ -383,14 +433,29 @@ mod tests {
 
     #[test]
     fn composing_one_segment_returns_it() {
-        let f = compose_link(&[PlacedSegment { mass_fraction: 0.3, com_from_link_start_m: 0.2, gyration_m: 0.1 }], 0.5);
-        assert!((f.mass - 0.3).abs() < 1e-15 && (f.com - 0.4).abs() < 1e-15 && (f.gyration - 0.2).abs() < 1e-15);
+        let f = compose_link(
+            &[PlacedSegment {
+                mass_fraction: 0.3,
+                com_from_link_start_m: 0.2,
+                gyration_m: 0.1,
+            }],
+            0.5,
+        );
+        assert!(
+            (f.mass - 0.3).abs() < 1e-15
+                && (f.com - 0.4).abs() < 1e-15
+                && (f.gyration - 0.2).abs() < 1e-15
+        );
     }
 
     #[test]
     fn composing_two_point_masses_uses_parallel_axes() {
         // Two equal point masses 1 m apart: CM midway, radius of gyration 0.5 m.
-        let p = |r| PlacedSegment { mass_fraction: 0.5, com_from_link_start_m: r, gyration_m: 0.0 };
+        let p = |r| PlacedSegment {
+            mass_fraction: 0.5,
+            com_from_link_start_m: r,
+            gyration_m: 0.0,
+        };
         let f = compose_link(&[p(0.0), p(1.0)], 1.0);
         assert!((f.com - 0.5).abs() < 1e-15 && (f.gyration - 0.5).abs() < 1e-15);
     }
@@ -400,7 +465,12 @@ mod tests {
         // Head, trunk, two arms and two legs are the whole body: de Leva's masses sum to 100 %
         // up to his rounding (0.05 %). A mistyped entry breaks this.
         for s in [de_leva_male_segments(), de_leva_female_segments()] {
-            let paired = s.upper_arm.mass_pct + s.forearm.mass_pct + s.hand.mass_pct + s.thigh.mass_pct + s.shank.mass_pct + s.foot.mass_pct;
+            let paired = s.upper_arm.mass_pct
+                + s.forearm.mass_pct
+                + s.hand.mass_pct
+                + s.thigh.mass_pct
+                + s.shank.mass_pct
+                + s.foot.mass_pct;
             let total = s.head.mass_pct + s.trunk.mass_pct + 2.0 * paired;
             assert!((total - 100.0).abs() < 0.05, "{total}");
         }
@@ -414,7 +484,13 @@ mod tests {
         let d = dempster();
         for t in [de_leva_male(), de_leva_female()] {
             for (a, b) in t.links.iter().zip(d.links.iter()) {
-                assert!((a.com - b.com).abs() / b.com < 0.25, "{}: {} vs Dempster {}", t.name, a.com, b.com);
+                assert!(
+                    (a.com - b.com).abs() / b.com < 0.25,
+                    "{}: {} vs Dempster {}",
+                    t.name,
+                    a.com,
+                    b.com
+                );
             }
         }
     }
@@ -426,7 +502,9 @@ mod tests {
         let (mh, xh, kh): (f64, f64, f64) = (6.94, -0.4024 * 0.2429, 0.376 * 0.2429);
         let (mt, xt, kt): (f64, f64, f64) = (43.46, 0.5138 * 0.6033, 0.306 * 0.6033);
         let x = (mh * xh + mt * xt) / (mh + mt);
-        let k = ((mh * (kh * kh + (xh - x) * (xh - x)) + mt * (kt * kt + (xt - x) * (xt - x))) / (mh + mt)).sqrt();
+        let k = ((mh * (kh * kh + (xh - x) * (xh - x)) + mt * (kt * kt + (xt - x) * (xt - x)))
+            / (mh + mt))
+            .sqrt();
         let trunk = de_leva_male().links[1];
         assert!((trunk.com - x / 0.6033).abs() < 1e-12);
         assert!((trunk.gyration - k / 0.6033).abs() < 1e-12);
@@ -439,14 +517,21 @@ mod tests {
         assert!((m.links[1].mass_kg - 0.578 * 70.0).abs() < 1e-12);
         assert!((m.links[2].com_m - 0.447 * 0.9).abs() < 1e-12);
         assert!((m.links[0].inertia_kgm2 - 7.0 * (0.368f64 * 0.6).powi(2)).abs() < 1e-12);
-        s.overrides[2] = LinkOverrides { length_m: Some(1.0), mass_kg: Some(20.0), ..Default::default() };
+        s.overrides[2] = LinkOverrides {
+            length_m: Some(1.0),
+            mass_kg: Some(20.0),
+            ..Default::default()
+        };
         let m = s.body_model([0.6, 0.55, 0.9]).unwrap();
         assert_eq!(m.links[2].length_m, 1.0);
         assert!((m.links[2].inertia_kgm2 - 20.0 * 0.326f64.powi(2)).abs() < 1e-12);
         s.overrides[1].length_m = Some(0.0);
         assert_eq!(
             s.body_model([0.6, 0.55, 0.9]).unwrap_err(),
-            SegmentError::NotPositive { what: "trunk.length_m".into(), value: 0.0 }
+            SegmentError::NotPositive {
+                what: "trunk.length_m".into(),
+                value: 0.0
+            }
         );
     }
 }

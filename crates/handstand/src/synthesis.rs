@@ -11,7 +11,9 @@
 //! horizontal offset), or given at the keys and joined by the same profile. The result is a
 //! `Trial` of joint coordinates, analysed by the very code that analyses films.
 
-use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions, CutoffChoice, Facing, Trial};
+use crate::analysis::{
+    analyze, Analysis, AnalysisError, AnalysisOptions, CutoffChoice, Facing, Trial,
+};
 use crate::balance::{wrist_angle_for_cm_offset, wrist_angle_for_segments};
 use crate::phases::PhaseOptions;
 use crate::posture::{segment_angles_from_joints, Posture};
@@ -36,7 +38,13 @@ pub struct KeyPosture {
 
 impl KeyPosture {
     pub fn new(time_s: f64, shoulder_rad: f64, hip_rad: f64) -> Self {
-        KeyPosture { time_s, shoulder_rad, hip_rad, wrist_rad: None, cm_x_m: 0.0 }
+        KeyPosture {
+            time_s,
+            shoulder_rad,
+            hip_rad,
+            wrist_rad: None,
+            cm_x_m: 0.0,
+        }
     }
 }
 
@@ -67,7 +75,13 @@ pub struct PressPlan {
 impl PressPlan {
     /// The paper's simulation: IP, GHJF, FP postures (shoulder, hip; rad), the total time and
     /// the share of it before GHJF, the constant-velocity profile, balance solved.
-    pub fn three_postures(ip: (f64, f64), ghjf: (f64, f64), fp: (f64, f64), total_time_s: f64, share_before_ghjf: f64) -> Self {
+    pub fn three_postures(
+        ip: (f64, f64),
+        ghjf: (f64, f64),
+        fp: (f64, f64),
+        total_time_s: f64,
+        share_before_ghjf: f64,
+    ) -> Self {
         PressPlan {
             keys: vec![
                 KeyPosture::new(0.0, ip.0, ip.1),
@@ -102,9 +116,14 @@ pub enum SynthesisError {
     /// Frame rate or rest times not positive and finite.
     BadTiming(String),
     /// The wrist is `Given` but key `key` has no wrist angle.
-    MissingWrist { key: usize },
+    MissingWrist {
+        key: usize,
+    },
     /// No wrist angle with the hands below the shoulders puts the CM where planned.
-    Unbalanceable { key: Option<usize>, time_s: f64 },
+    Unbalanceable {
+        key: Option<usize>,
+        time_s: f64,
+    },
     Profile(ProfileError),
     Analysis(AnalysisError),
 }
@@ -141,14 +160,31 @@ pub struct SynthesizedPress {
 fn check_plan(plan: &PressPlan) -> Result<(), SynthesisError> {
     let n = plan.keys.len();
     if n < 3 || plan.ghjf == 0 || plan.ghjf >= n - 1 {
-        return Err(SynthesisError::BadKeys(format!("a plan needs IP, GHJF and FP with GHJF strictly between them ({n} keys, GHJF at {})", plan.ghjf)));
+        return Err(SynthesisError::BadKeys(format!(
+            "a plan needs IP, GHJF and FP with GHJF strictly between them ({n} keys, GHJF at {})",
+            plan.ghjf
+        )));
     }
-    if let Some(k) = plan.keys.windows(2).position(|w| !(w[1].time_s > w[0].time_s)) {
-        return Err(SynthesisError::BadKeys(format!("key times must increase: key {} at {} s is not after key {k} at {} s", k + 1, plan.keys[k + 1].time_s, plan.keys[k].time_s)));
+    if let Some(k) = plan
+        .keys
+        .windows(2)
+        .position(|w| !(w[1].time_s > w[0].time_s))
+    {
+        return Err(SynthesisError::BadKeys(format!(
+            "key times must increase: key {} at {} s is not after key {k} at {} s",
+            k + 1,
+            plan.keys[k + 1].time_s,
+            plan.keys[k].time_s
+        )));
     }
     let finite = |x: f64| x.is_finite() && x >= 0.0;
-    if !(plan.sample_rate_hz.is_finite() && plan.sample_rate_hz > 0.0) || !finite(plan.rest_before_s) || !finite(plan.rest_after_s) {
-        return Err(SynthesisError::BadTiming("the sample rate must be positive and the rest times zero or more".into()));
+    if !(plan.sample_rate_hz.is_finite() && plan.sample_rate_hz > 0.0)
+        || !finite(plan.rest_before_s)
+        || !finite(plan.rest_after_s)
+    {
+        return Err(SynthesisError::BadTiming(
+            "the sample rate must be positive and the rest times zero or more".into(),
+        ));
     }
     Ok(())
 }
@@ -163,40 +199,78 @@ pub fn synthesize(model: &BodyModel, plan: &PressPlan) -> Result<SynthesizedPres
     for (i, k) in plan.keys.iter().enumerate() {
         let theta1 = match plan.wrist {
             WristControl::Given => k.wrist_rad.ok_or(SynthesisError::MissingWrist { key: i })?,
-            WristControl::Balance => wrist_angle_for_cm_offset(model, k.shoulder_rad, k.hip_rad, k.cm_x_m)
-                .filter(|t| t.sin() > 0.0)
-                .ok_or(SynthesisError::Unbalanceable { key: Some(i), time_s: knots[i] })?,
+            WristControl::Balance => {
+                wrist_angle_for_cm_offset(model, k.shoulder_rad, k.hip_rad, k.cm_x_m)
+                    .filter(|t| t.sin() > 0.0)
+                    .ok_or(SynthesisError::Unbalanceable {
+                        key: Some(i),
+                        time_s: knots[i],
+                    })?
+            }
         };
-        key_theta.push(segment_angles_from_joints(theta1, k.shoulder_rad, k.hip_rad));
+        key_theta.push(segment_angles_from_joints(
+            theta1,
+            k.shoulder_rad,
+            k.hip_rad,
+        ));
     }
-    let curve = |values: Vec<f64>| Curve::new(plan.profile, &knots, &values).map_err(SynthesisError::Profile);
-    let theta_curves: Vec<Curve> = (0..3).map(|i| curve(key_theta.iter().map(|t| t[i]).collect())).collect::<Result<_, _>>()?;
+    let curve = |values: Vec<f64>| {
+        Curve::new(plan.profile, &knots, &values).map_err(SynthesisError::Profile)
+    };
+    let theta_curves: Vec<Curve> = (0..3)
+        .map(|i| curve(key_theta.iter().map(|t| t[i]).collect()))
+        .collect::<Result<_, _>>()?;
     let cm_x = curve(plan.keys.iter().map(|k| k.cm_x_m).collect())?;
 
     let duration = plan.rest_before_s + knots[knots.len() - 1] + plan.rest_after_s;
     let frames = (duration * plan.sample_rate_hz).round() as usize + 1;
     let lengths = model.links.map(|l| l.length_m);
-    let mut trial = Trial { time_s: Vec::with_capacity(frames), postures: Vec::with_capacity(frames) };
+    let mut trial = Trial {
+        time_s: Vec::with_capacity(frames),
+        postures: Vec::with_capacity(frames),
+    };
     for f in 0..frames {
         let t = f as f64 / plan.sample_rate_hz;
         let tp = t - plan.rest_before_s;
         let (theta2, theta3) = (theta_curves[1].eval(tp).0, theta_curves[2].eval(tp).0);
         let theta1 = match plan.wrist {
             WristControl::Given => theta_curves[0].eval(tp).0,
-            WristControl::Balance => wrist_angle_for_segments(model, theta2, theta3, cm_x.eval(tp).0).ok_or(SynthesisError::Unbalanceable { key: None, time_s: tp })?,
+            WristControl::Balance => {
+                wrist_angle_for_segments(model, theta2, theta3, cm_x.eval(tp).0).ok_or(
+                    SynthesisError::Unbalanceable {
+                        key: None,
+                        time_s: tp,
+                    },
+                )?
+            }
         };
         trial.time_s.push(t);
-        trial.postures.push(Posture::from_angles(Vec2::ZERO, [theta1, theta2, theta3], lengths));
+        trial.postures.push(Posture::from_angles(
+            Vec2::ZERO,
+            [theta1, theta2, theta3],
+            lengths,
+        ));
     }
     let at = |k: usize| plan.rest_before_s + knots[k];
-    Ok(SynthesizedPress { trial, ip_time_s: at(0), ghjf_time_s: at(plan.ghjf), fp_time_s: at(knots.len() - 1) })
+    Ok(SynthesizedPress {
+        trial,
+        ip_time_s: at(0),
+        ghjf_time_s: at(plan.ghjf),
+        fp_time_s: at(knots.len() - 1),
+    })
 }
 
 /// Synthesizes a press for `subject` with link lengths `lengths_m` and analyses it like a
 /// film, without filtering (the coordinates are exact), with its phases at the planned keys.
-pub fn simulate(subject: &Subject, lengths_m: [f64; 3], plan: &PressPlan) -> Result<Analysis, SynthesisError> {
+pub fn simulate(
+    subject: &Subject,
+    lengths_m: [f64; 3],
+    plan: &PressPlan,
+) -> Result<Analysis, SynthesisError> {
     let mut subject = subject.clone();
-    let model = subject.body_model(lengths_m).map_err(|e| SynthesisError::Analysis(AnalysisError::Segment(e)))?;
+    let model = subject
+        .body_model(lengths_m)
+        .map_err(|e| SynthesisError::Analysis(AnalysisError::Segment(e)))?;
     for (o, l) in subject.overrides.iter_mut().zip(model.links) {
         o.length_m = Some(l.length_m);
     }
@@ -204,7 +278,12 @@ pub fn simulate(subject: &Subject, lengths_m: [f64; 3], plan: &PressPlan) -> Res
     let opts = AnalysisOptions {
         cutoff: CutoffChoice::None,
         facing: Facing::PositiveX,
-        phases: PhaseOptions { ip_time_s: Some(press.ip_time_s), ghjf_time_s: Some(press.ghjf_time_s), fp_time_s: Some(press.fp_time_s), ..Default::default() },
+        phases: PhaseOptions {
+            ip_time_s: Some(press.ip_time_s),
+            ghjf_time_s: Some(press.ghjf_time_s),
+            fp_time_s: Some(press.fp_time_s),
+            ..Default::default()
+        },
     };
     analyze(&press.trial, &subject, &opts).map_err(SynthesisError::Analysis)
 }
@@ -227,7 +306,12 @@ pub const SHARE_AFTER_GHJF_IF_INCOMPLETE: f64 = 0.65;
 /// (as the paper's fifth simulation "deviated thereafter to allow completion").
 /// Returns the plan and whether the film completed.
 pub fn plan_like(film: &Analysis, sample_rate_hz: f64) -> (PressPlan, bool) {
-    let at = |k: usize| (film.frames[k].shoulder_angle_rad, film.frames[k].hip_angle_rad);
+    let at = |k: usize| {
+        (
+            film.frames[k].shoulder_angle_rad,
+            film.frames[k].hip_angle_rad,
+        )
+    };
     let fp = at(film.phases.fp);
     let completed = fp.0 >= COMPLETED_ANGLE_RAD && fp.1 >= COMPLETED_ANGLE_RAD;
     let t = |k: usize| film.frames[k].time_s;
@@ -237,7 +321,13 @@ pub fn plan_like(film: &Analysis, sample_rate_hz: f64) -> (PressPlan, bool) {
     } else {
         (before / (1.0 - SHARE_AFTER_GHJF_IF_INCOMPLETE), HANDSTAND)
     };
-    let mut plan = PressPlan::three_postures(at(film.phases.ip), at(film.phases.ghjf), fp_target, total, before / total);
+    let mut plan = PressPlan::three_postures(
+        at(film.phases.ip),
+        at(film.phases.ghjf),
+        fp_target,
+        total,
+        before / total,
+    );
     plan.sample_rate_hz = sample_rate_hz;
     (plan, completed)
 }

@@ -13,10 +13,20 @@ use handstand::vec2::{Vec2, GRAVITY, G_M_S2};
 use proptest::prelude::*;
 
 fn model_strategy() -> impl Strategy<Value = BodyModel> {
-    (40.0..110.0f64, 0.45..0.75f64, 0.40..0.70f64, 0.70..1.05f64, 0usize..TABLE_NAMES.len(), prop::option::of(0.1..2.0f64))
+    (
+        40.0..110.0f64,
+        0.45..0.75f64,
+        0.40..0.70f64,
+        0.70..1.05f64,
+        0usize..TABLE_NAMES.len(),
+        prop::option::of(0.1..2.0f64),
+    )
         .prop_map(|(mass, l1, l2, l3, t, inertia)| {
             let mut s = Subject::new(mass, table_by_name(TABLE_NAMES[t]).unwrap());
-            s.overrides[1] = LinkOverrides { inertia_kgm2: inertia, ..Default::default() };
+            s.overrides[1] = LinkOverrides {
+                inertia_kgm2: inertia,
+                ..Default::default()
+            };
             s.body_model([l1, l2, l3]).unwrap()
         })
 }

@@ -5,7 +5,9 @@ use handstand::analysis::{analyze, AnalysisOptions, CutoffChoice, Facing};
 use handstand::phases::PhaseOptions;
 use handstand::profiles::Profile;
 use handstand::segments::{dempster, Subject};
-use handstand::synthesis::{simulate, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl};
+use handstand::synthesis::{
+    simulate, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl,
+};
 
 const LENGTHS: [f64; 3] = [0.60, 0.52, 0.90];
 
@@ -18,21 +20,39 @@ fn subject() -> Subject {
 /// legs folded (H 35°).
 fn plan() -> PressPlan {
     let d = f64::to_radians;
-    PressPlan::three_postures((d(10.0), d(90.0)), (d(140.0), d(35.0)), (d(180.0), d(180.0)), 6.0, 0.37)
+    PressPlan::three_postures(
+        (d(10.0), d(90.0)),
+        (d(140.0), d(35.0)),
+        (d(180.0), d(180.0)),
+        6.0,
+        0.37,
+    )
 }
 
 #[test]
 fn synthesis_reproduces_its_plan() {
-    for profile in [Profile::ConstantVelocity { edge_s: 0.5 }, Profile::MinimumJerk] {
+    for profile in [
+        Profile::ConstantVelocity { edge_s: 0.5 },
+        Profile::MinimumJerk,
+    ] {
         let p = PressPlan { profile, ..plan() };
         let a = simulate(&subject(), LENGTHS, &p).unwrap();
         // Timing: 100 Hz and key times on the sample grid, so the events are exact frames.
         assert!((a.timing.total_time_s - 6.0).abs() < 1e-9);
         assert!((a.timing.pct_ip_to_ghjf - 37.0).abs() < 1e-6);
-        for (k, key) in [a.phases.ip, a.phases.ghjf, a.phases.fp].into_iter().zip(&p.keys) {
+        for (k, key) in [a.phases.ip, a.phases.ghjf, a.phases.fp]
+            .into_iter()
+            .zip(&p.keys)
+        {
             let f = &a.frames[k];
-            assert!((f.shoulder_angle_rad - key.shoulder_rad).abs() < 1e-9, "{profile:?}: S at {k}");
-            assert!((f.hip_angle_rad - key.hip_rad).abs() < 1e-9, "{profile:?}: H at {k}");
+            assert!(
+                (f.shoulder_angle_rad - key.shoulder_rad).abs() < 1e-9,
+                "{profile:?}: S at {k}"
+            );
+            assert!(
+                (f.hip_angle_rad - key.hip_rad).abs() < 1e-9,
+                "{profile:?}: H at {k}"
+            );
         }
         // Balance solved at every instant: the CM is above the wrist to rounding.
         let worst = a.frames.iter().map(|f| f.cm.x.abs()).fold(0.0, f64::max);
@@ -53,7 +73,11 @@ fn constant_velocity_is_constant_in_the_middle_of_each_phase() {
         for i in 1..3 {
             let w0 = mid[0].omega_rad_s[i];
             assert!(w0.abs() > 0.1, "the segment should be turning");
-            assert!(mid.iter().all(|f| (f.omega_rad_s[i] - w0).abs() < 1e-9), "omega{} varies in the middle of a phase", i + 1);
+            assert!(
+                mid.iter().all(|f| (f.omega_rad_s[i] - w0).abs() < 1e-9),
+                "omega{} varies in the middle of a phase",
+                i + 1
+            );
         }
     }
     // And it must differ between the two phases (the trunk slows after GHJF here).
@@ -69,7 +93,10 @@ fn analysis_of_simulated_coordinates_matches_the_simulation() {
     let model = subject().body_model(LENGTHS).unwrap();
     let press = synthesize(&model, &p).unwrap();
     let sim = simulate(&subject(), LENGTHS, &p).unwrap();
-    let opts = AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() };
+    let opts = AnalysisOptions {
+        cutoff: CutoffChoice::None,
+        ..Default::default()
+    };
     let a = analyze(&press.trial, &subject(), &opts).unwrap();
     assert!(!a.mirrored);
     for (x, y) in a.frames.iter().zip(&sim.frames) {
@@ -83,7 +110,12 @@ fn analysis_of_simulated_coordinates_matches_the_simulation() {
     assert_eq!((a.phases.ip, a.phases.fp), (50, 650));
     // The smallest hip angle lies where omega2 = omega3, inside the 0.5 s velocity edge
     // centred on the planned GHJF, and is no larger than the planned one.
-    assert!(a.phases.ghjf.abs_diff(sim.phases.ghjf) <= 25, "{} vs {}", a.phases.ghjf, sim.phases.ghjf);
+    assert!(
+        a.phases.ghjf.abs_diff(sim.phases.ghjf) <= 25,
+        "{} vs {}",
+        a.phases.ghjf,
+        sim.phases.ghjf
+    );
     assert!(a.frames[a.phases.ghjf].hip_angle_rad <= sim.frames[sim.phases.ghjf].hip_angle_rad);
 }
 
@@ -91,17 +123,51 @@ fn analysis_of_simulated_coordinates_matches_the_simulation() {
 fn mirrored_data_is_detected_and_gives_the_same_torques() {
     let model = subject().body_model(LENGTHS).unwrap();
     let mut press = synthesize(&model, &plan()).unwrap();
-    let direct = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() }).unwrap();
-    press.trial.postures.iter_mut().for_each(|p| *p = p.mirrored());
-    let a = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() }).unwrap();
+    let direct = analyze(
+        &press.trial,
+        &subject(),
+        &AnalysisOptions {
+            cutoff: CutoffChoice::None,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    press
+        .trial
+        .postures
+        .iter_mut()
+        .for_each(|p| *p = p.mirrored());
+    let a = analyze(
+        &press.trial,
+        &subject(),
+        &AnalysisOptions {
+            cutoff: CutoffChoice::None,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!(a.mirrored && a.warnings.iter().any(|w| w.contains("mirrored")));
     for (x, y) in a.frames.iter().zip(&direct.frames) {
         assert!((x.loads[1].torque_nm - y.loads[1].torque_nm).abs() < 1e-9);
     }
     // Forcing +x keeps the data as it is; its joint angles then run the wrong way, so the
     // phases must be given.
-    let phases = PhaseOptions { ip_time_s: Some(0.5), ghjf_time_s: Some(2.72), fp_time_s: Some(6.5), ..Default::default() };
-    let forced = analyze(&press.trial, &subject(), &AnalysisOptions { cutoff: CutoffChoice::None, facing: Facing::PositiveX, phases }).unwrap();
+    let phases = PhaseOptions {
+        ip_time_s: Some(0.5),
+        ghjf_time_s: Some(2.72),
+        fp_time_s: Some(6.5),
+        ..Default::default()
+    };
+    let forced = analyze(
+        &press.trial,
+        &subject(),
+        &AnalysisOptions {
+            cutoff: CutoffChoice::None,
+            facing: Facing::PositiveX,
+            phases,
+        },
+    )
+    .unwrap();
     assert!(!forced.mirrored);
     assert!((forced.frames[100].posture.hip.x + a.frames[100].posture.hip.x).abs() < 1e-12);
 }
@@ -111,8 +177,16 @@ fn the_press_shows_the_papers_torque_shape() {
     // Parabolic: rises, peaks before GHJF, falls to about zero at FP (MODEL.md §1).
     let a = simulate(&subject(), LENGTHS, &plan()).unwrap();
     let peak = a.shoulder_peak();
-    assert!(peak.pct_planche > 0.0, "flexor effort is positive % of planche");
-    assert!(peak.frame < a.phases.ghjf, "peak at frame {} after GHJF {}", peak.frame, a.phases.ghjf);
+    assert!(
+        peak.pct_planche > 0.0,
+        "flexor effort is positive % of planche"
+    );
+    assert!(
+        peak.frame < a.phases.ghjf,
+        "peak at frame {} after GHJF {}",
+        peak.frame,
+        a.phases.ghjf
+    );
     assert!(a.frames[a.phases.fp].shoulder_pct_planche.abs() < 5.0);
 }
 
@@ -120,17 +194,35 @@ fn the_press_shows_the_papers_torque_shape() {
 fn bad_plans_are_errors() {
     let mut p = plan();
     p.keys[1].time_s = 7.0;
-    assert!(matches!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::BadKeys(_))));
+    assert!(matches!(
+        simulate(&subject(), LENGTHS, &p),
+        Err(SynthesisError::BadKeys(_))
+    ));
     let mut p = plan();
     p.wrist = WristControl::Given;
-    assert_eq!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::MissingWrist { key: 0 }));
+    assert_eq!(
+        simulate(&subject(), LENGTHS, &p),
+        Err(SynthesisError::MissingWrist { key: 0 })
+    );
     // Legs straight down below a horizontal trunk and arms: the CM lies below shoulder
     // height far behind the wrist, beyond reach of any wrist angle.
     let mut p = plan();
-    p.keys.insert(1, KeyPosture { cm_x_m: 0.9, ..KeyPosture::new(1.0, 1.5, 1.5) });
+    p.keys.insert(
+        1,
+        KeyPosture {
+            cm_x_m: 0.9,
+            ..KeyPosture::new(1.0, 1.5, 1.5)
+        },
+    );
     p.ghjf = 2;
-    assert!(matches!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::Unbalanceable { key: Some(1), .. })));
+    assert!(matches!(
+        simulate(&subject(), LENGTHS, &p),
+        Err(SynthesisError::Unbalanceable { key: Some(1), .. })
+    ));
     let mut p = plan();
     p.sample_rate_hz = 0.0;
-    assert!(matches!(simulate(&subject(), LENGTHS, &p), Err(SynthesisError::BadTiming(_))));
+    assert!(matches!(
+        simulate(&subject(), LENGTHS, &p),
+        Err(SynthesisError::BadTiming(_))
+    ));
 }

@@ -1,0 +1,268 @@
+//! `handstand simulate`: smooth presses from a plan or like a film, and deeper-pike variants.
+
+use crate::analyze_cmd::{context, declares_synthetic, placed, write_outputs, AnalysisInputArgs};
+use crate::failure::{io_failure, Failure};
+use clap::Args;
+use handstand::analysis::{Analysis, FrameValue};
+use handstand::study::{hip_variants, over_normalized_time, HipVariant};
+use handstand::synthesis::{plan_like, simulate, PressPlan};
+use handstand_io::output::{summary, SummaryContext};
+use handstand_io::plan_toml::read_plan;
+use handstand_io::subject_toml::read_subject;
+use handstand_io::trial_csv::read_trial;
+use handstand_io::InputError;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("source").required(true).args(["plan", "like"])))]
+pub struct SimulateArgs {
+    /// Subject TOML. With --plan it must give every link length (length_m in [arms],
+    /// [trunk] and [legs]); with --like the lengths come from the trial.
+    #[arg(long, short)]
+    pub subject: PathBuf,
+
+    /// Plan TOML: postures at IP, GHJF, FP (and optional [[via]] postures), timing and
+    /// velocity profile. See examples/plan.toml.
+    #[arg(long)]
+    pub plan: Option<PathBuf>,
+
+    /// A digitized trial to simulate like the paper: its postures at IP, GHJF and FP and its
+    /// timing, done smoothly. Writes the film's analysis to DIR/film and a comparison.
+    #[arg(long)]
+    pub like: Option<PathBuf>,
+
+    /// Output folder: timeseries.csv and summary.json of the simulation, plus variants,
+    /// comparison and figures.
+    #[arg(long, short)]
+    pub out: PathBuf,
+
+    /// Reductions (degrees) of the hip angle at GHJF to simulate too, e.g. 5,10.
+    #[arg(long, value_delimiter = ',')]
+    pub hip_reduction: Vec<f64>,
+
+    /// Samples per second of the simulation with --like (a plan sets its own).
+    #[arg(long, default_value_t = 100.0)]
+    pub sim_rate: f64,
+
+    #[command(flatten)]
+    pub input: AnalysisInputArgs,
+
+    /// Print nothing on success.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// The summary of a simulation: the analysis summary plus the plan and the variants.
+pub fn simulation_summary(
+    sim: &Analysis,
+    plan: &PressPlan,
+    variants: &[HipVariant],
+    source: &str,
+) -> Value {
+    let ctx = SummaryContext {
+        input: source.to_string(),
+        synthetic: true,
+        ..Default::default()
+    };
+    let mut s = summary(sim, &ctx);
+    let keys: Vec<Value> = plan
+        .keys
+        .iter()
+        .map(|k| json!({ "time_s": k.time_s, "shoulder_deg": k.shoulder_rad.to_degrees(), "hip_deg": k.hip_rad.to_degrees(), "cm_x_m": k.cm_x_m }))
+        .collect();
+    s["simulation"] = json!({ "profile": format!("{:?}", plan.profile), "wrist": format!("{:?}", plan.wrist), "sample_rate_hz": plan.sample_rate_hz, "key_postures": keys, "ghjf_key": plan.ghjf });
+    s["hip_variants"] = variants
+        .iter()
+        .map(|v| {
+            json!({ "reduction_deg": v.reduction_deg, "peak_shoulder_pct_planche": v.analysis.shoulder_peak().pct_planche,
+                    "peak_change_pct_points": v.peak_change_pct_points, "shoulder_impulse_Nms": v.analysis.shoulder_impulse_nms(),
+                    "impulse_change_pct": v.impulse_change_pct, "folder": variant_folder(v.reduction_deg) })
+        })
+        .collect();
+    s
+}
+
+pub fn variant_folder(reduction_deg: f64) -> String {
+    format!("hip_minus_{}", format!("{reduction_deg}").replace('.', "_"))
+}
+
+/// Writes the simulation and its variants into `dir`.
+pub fn write_simulation(
+    dir: &Path,
+    sim: &Analysis,
+    plan: &PressPlan,
+    variants: &[HipVariant],
+    source: &str,
+) -> Result<(), Failure> {
+    write_outputs(
+        dir,
+        sim,
+        &SummaryContext {
+            input: source.into(),
+            synthetic: true,
+            ..Default::default()
+        },
+    )?;
+    let s = simulation_summary(sim, plan, variants, source);
+    let path = dir.join("summary.json");
+    std::fs::write(
+        &path,
+        serde_json::to_string_pretty(&s).unwrap_or_default() + "\n",
+    )
+    .map_err(|e| io_failure(&path, "write", e))?;
+    for v in variants {
+        let ctx = SummaryContext {
+            input: format!(
+                "{source}, hip angle at GHJF reduced by {} deg",
+                v.reduction_deg
+            ),
+            synthetic: true,
+            ..Default::default()
+        };
+        write_outputs(
+            &dir.join(variant_folder(v.reduction_deg)),
+            &v.analysis,
+            &ctx,
+        )?;
+    }
+    Ok(())
+}
+
+/// comparison.csv: film and simulation at 101 points of normalized time, IP to FP.
+pub fn comparison_csv(film: &Analysis, sim: &Analysis) -> String {
+    let n = 101;
+    let cols: [(&str, FrameValue); 4] = [
+        ("omega2_rad_s", |f| f.omega_rad_s[1]),
+        ("omega3_rad_s", |f| f.omega_rad_s[2]),
+        ("shoulder_angle_deg", |f| f.shoulder_angle_rad.to_degrees()),
+        ("T_shoulder_pct_planche", |f| f.shoulder_pct_planche),
+    ];
+    let series: Vec<(Vec<f64>, Vec<f64>)> = cols
+        .iter()
+        .map(|(_, g)| {
+            (
+                over_normalized_time(film, n, g),
+                over_normalized_time(sim, n, g),
+            )
+        })
+        .collect();
+    let mut out = String::from("pct_of_press");
+    for (name, _) in &cols {
+        out.push_str(&format!(",film_{name},sim_{name}"));
+    }
+    out.push('\n');
+    for i in 0..n {
+        out.push_str(&format!("{}", i));
+        for (f, s) in &series {
+            out.push_str(&format!(",{:.6},{:.6}", f[i], s[i]));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn write_figures(dir: &Path, figures: &[(String, String)]) -> Result<(), Failure> {
+    let fig = dir.join("figures");
+    std::fs::create_dir_all(&fig).map_err(|e| io_failure(&fig, "create the folder", e))?;
+    for (name, svg) in figures {
+        let path = fig.join(name);
+        std::fs::write(&path, svg).map_err(|e| io_failure(&path, "write", e))?;
+    }
+    Ok(())
+}
+
+fn lengths_from_subject(
+    path: &Path,
+    s: &handstand::segments::Subject,
+) -> Result<[f64; 3], Failure> {
+    let mut out = [0.0; 3];
+    for (i, key) in ["arms", "trunk", "legs"].iter().enumerate() {
+        out[i] = s.overrides[i].length_m.ok_or_else(|| {
+            InputError::new(
+                path,
+                "simulate --plan needs every link length in the subject file",
+            )
+            .at_key(format!("{key}.length_m"))
+        })?;
+    }
+    Ok(out)
+}
+
+pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
+    let subject = read_subject(&args.subject)?;
+    let (plan, lengths, source, film) = match (&args.plan, &args.like) {
+        (Some(plan_path), _) => {
+            let plan = read_plan(plan_path)?;
+            let lengths = lengths_from_subject(&args.subject, &subject.subject)?;
+            (plan, lengths, plan_path.clone(), None)
+        }
+        (None, Some(trial_path)) => {
+            let loaded = read_trial(trial_path, &args.input.read_options())?;
+            let film = handstand::analysis::analyze(
+                &loaded.trial,
+                &subject.subject,
+                &args.input.analysis_options(),
+            )
+            .map_err(|e| placed(trial_path, &loaded, e))?;
+            let (plan, _) = plan_like(&film, args.sim_rate);
+            let lengths = film.model.links.map(|l| l.length_m);
+            let ctx = context(
+                trial_path,
+                &loaded,
+                &subject,
+                declares_synthetic(trial_path),
+            );
+            (plan, lengths, trial_path.clone(), Some((film, ctx)))
+        }
+        (None, None) => return Err(Failure("give --plan or --like".into())),
+    };
+    let sim_err =
+        |e: handstand::synthesis::SynthesisError| Failure(format!("{}: {e}", source.display()));
+    let sim = simulate(&subject.subject, lengths, &plan).map_err(sim_err)?;
+    let variants = hip_variants(&subject.subject, lengths, &plan, &sim, &args.hip_reduction)
+        .map_err(sim_err)?;
+    let label = format!("simulation of {}", source.display());
+    write_simulation(&args.out, &sim, &plan, &variants, &label)?;
+    let mut figures = Vec::new();
+    if let Some((film, ctx)) = &film {
+        write_outputs(&args.out.join("film"), film, ctx)?;
+        let path = args.out.join("comparison.csv");
+        std::fs::write(&path, comparison_csv(film, &sim))
+            .map_err(|e| io_failure(&path, "write", e))?;
+        figures.extend(handstand_report::figures::comparison_figures(
+            &source.display().to_string(),
+            film,
+            &sim,
+        ));
+    }
+    if !variants.is_empty() {
+        figures.push((
+            "hip_variants.svg".into(),
+            handstand_report::figures::variant_figure(&label, &sim, &variants),
+        ));
+    }
+    if !figures.is_empty() {
+        write_figures(&args.out, &figures)?;
+    }
+    if !args.quiet {
+        println!("{label}  [SIMULATED press: model output, not a measurement]");
+        let t = &sim.timing;
+        println!("  total {:.2} s, {:.0} % IP to GHJF; peak shoulder torque {:.0} % of planche at shoulder angle {:.0} deg", t.total_time_s, t.pct_ip_to_ghjf, sim.shoulder_peak().pct_planche, sim.shoulder_peak().shoulder_angle_rad.to_degrees());
+        if let Some((film, _)) = &film {
+            println!(
+                "  film: total {:.2} s, peak {:.0} % of planche",
+                film.timing.total_time_s,
+                film.shoulder_peak().pct_planche
+            );
+        }
+        for v in &variants {
+            println!(
+                "  hip -{:.0} deg at GHJF: peak {:+.1} % of planche, impulse {:+.1} %",
+                v.reduction_deg, v.peak_change_pct_points, v.impulse_change_pct
+            );
+        }
+        println!("  wrote {}", args.out.display());
+    }
+    Ok(())
+}

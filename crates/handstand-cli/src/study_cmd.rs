@@ -1,0 +1,231 @@
+//! `handstand study`: the paper's whole study (analysis, smooth simulation, deeper pikes,
+//! Tables 1 and 2, Figures 2-8, findings) on the shipped presses or on your own.
+
+use crate::analyze_cmd::{context, placed, write_outputs, AnalysisInputArgs};
+use crate::embedded::PRESSES;
+use crate::failure::{io_failure, Failure};
+use crate::simulate_cmd::write_simulation;
+use clap::Args;
+use handstand::study::study_press;
+use handstand_io::subject_toml::{parse_subject, read_subject};
+use handstand_io::trial_csv::{parse_trial, read_trial, LoadedTrial};
+use handstand_report::html::RunInfo;
+use handstand_report::StudiedPress;
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct StudyArgs {
+    /// Output folder for report.html, table1.csv, table2.csv, figures/ and one folder per press.
+    #[arg(long, short, default_value = "handstand-study")]
+    pub out: PathBuf,
+
+    /// A press of your own as TRIAL.csv,SUBJECT.toml (repeat for several). Without any, the
+    /// five SYNTHETIC example presses built into the program are studied.
+    #[arg(long, value_name = "TRIAL.csv,SUBJECT.toml")]
+    pub press: Vec<String>,
+
+    /// Reductions (degrees) of the hip angle at GHJF for the deeper-pike simulations.
+    #[arg(long, value_delimiter = ',', default_value = "5,10")]
+    pub hip_reduction: Vec<f64>,
+
+    /// Samples per second of the simulations.
+    #[arg(long, default_value_t = 100.0)]
+    pub sim_rate: f64,
+
+    #[command(flatten)]
+    pub input: AnalysisInputArgs,
+
+    /// Print nothing on success.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// A press to study, read and named.
+struct Source {
+    id: String,
+    label: String,
+    file: PathBuf,
+    synthetic: bool,
+    loaded: LoadedTrial,
+    subject: handstand_io::subject_toml::LoadedSubject,
+}
+
+fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
+    if args.press.is_empty() {
+        return PRESSES
+            .iter()
+            .map(|p| {
+                let file = PathBuf::from(format!("examples/{}.csv (built in)", p.id));
+                let loaded = parse_trial(&file, p.trial_csv, &args.input.read_options())?;
+                let subject = parse_subject(
+                    Path::new(&format!("examples/{}.toml (built in)", p.id)),
+                    p.subject_toml,
+                )?;
+                let n = p.id.trim_start_matches("subject");
+                Ok(Source {
+                    id: p.id.into(),
+                    label: format!("Subject {n} (synthetic)"),
+                    file,
+                    synthetic: true,
+                    loaded,
+                    subject,
+                })
+            })
+            .collect();
+    }
+    let mut out: Vec<Source> = Vec::new();
+    for spec in &args.press {
+        let (trial, subject) = spec
+            .split_once(',')
+            .ok_or_else(|| Failure(format!("--press '{spec}': give TRIAL.csv,SUBJECT.toml")))?;
+        let file = PathBuf::from(trial);
+        let stem = file
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "press".into());
+        let mut id: String = stem
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        while out.iter().any(|s| s.id == id) {
+            id.push('_');
+        }
+        let loaded = read_trial(&file, &args.input.read_options())?;
+        let subject = read_subject(Path::new(subject))?;
+        let synthetic = crate::analyze_cmd::declares_synthetic(&file);
+        let label = subject.name.clone().unwrap_or_else(|| stem.clone());
+        out.push(Source {
+            id,
+            label,
+            file,
+            synthetic,
+            loaded,
+            subject,
+        });
+    }
+    Ok(out)
+}
+
+fn write(path: &Path, text: &str) -> Result<(), Failure> {
+    std::fs::write(path, text).map_err(|e| io_failure(path, "write", e))
+}
+
+pub fn run(args: &StudyArgs) -> Result<(), Failure> {
+    let started = Instant::now();
+    let sources = sources(args)?;
+    let opts = args.input.analysis_options();
+    let studied: Vec<StudiedPress> = sources
+        .par_iter()
+        .map(|s| {
+            let study = study_press(
+                &s.loaded.trial,
+                &s.subject.subject,
+                &opts,
+                args.sim_rate,
+                &args.hip_reduction,
+            )
+            .map_err(|e| match e {
+                handstand::study::StudyError::Film(e) => placed(&s.file, &s.loaded, e),
+                other => Failure(format!("{}: {other}", s.file.display())),
+            })?;
+            Ok(StudiedPress {
+                id: s.id.clone(),
+                label: s.label.clone(),
+                synthetic: s.synthetic,
+                study,
+            })
+        })
+        .collect::<Result<_, Failure>>()?;
+
+    std::fs::create_dir_all(args.out.join("figures"))
+        .map_err(|e| io_failure(&args.out, "create the output folder", e))?;
+    for (s, p) in sources.iter().zip(&studied) {
+        let dir = args.out.join(&p.id);
+        write_outputs(
+            &dir.join("film"),
+            &p.study.film,
+            &context(&s.file, &s.loaded, &s.subject, s.synthetic),
+        )?;
+        write_simulation(
+            &dir.join("simulation"),
+            &p.study.simulation,
+            &p.study.plan,
+            &p.study.hip_variants,
+            &format!("simulation like {}", s.file.display()),
+        )?;
+    }
+    let table1 = handstand_report::tables::table1(&studied);
+    let table2 = handstand_report::tables::table2(&studied);
+    write(
+        &args.out.join("table1.csv"),
+        &handstand_report::tables::to_csv(&table1, &studied),
+    )?;
+    write(
+        &args.out.join("table2.csv"),
+        &handstand_report::tables::to_csv(&table2, &studied),
+    )?;
+    let figures = handstand_report::figures::figures(&studied);
+    for (name, svg) in &figures {
+        write(&args.out.join("figures").join(name), svg)?;
+    }
+    let findings = handstand_report::findings::findings(&studied);
+    let run = RunInfo {
+        version: env!("CARGO_PKG_VERSION"),
+        elapsed_ms: started.elapsed().as_secs_f64() * 1000.0,
+        analysis_options: format!("{:?}", opts),
+    };
+    write(
+        &args.out.join("report.html"),
+        &handstand_report::html::report(&studied, &table1, &table2, &findings, &figures, &run),
+    )?;
+
+    if !args.quiet {
+        let synthetic = studied.iter().any(|p| p.synthetic);
+        println!(
+            "handstand study: {} presses{}",
+            studied.len(),
+            if synthetic {
+                " (SYNTHETIC examples generated by the model, not measurements)"
+            } else {
+                ""
+            }
+        );
+        println!(
+            "  {:<26}{:>10}{:>10}{:>12}{:>12}",
+            "press", "time (s)", "% to GHJF", "peak % pl.", "simul peak"
+        );
+        for p in &studied {
+            let (f, s) = (&p.study.film, &p.study.simulation);
+            println!(
+                "  {:<26}{:>10.2}{:>10.0}{:>12.0}{:>12.0}",
+                p.label,
+                f.timing.total_time_s,
+                f.timing.pct_ip_to_ghjf,
+                f.shoulder_peak().pct_planche,
+                s.shoulder_peak().pct_planche
+            );
+        }
+        println!(
+            "  findings of the paper reproduced: {} of {}",
+            findings.iter().filter(|f| f.reproduced).count(),
+            findings.len()
+        );
+        for f in &findings {
+            println!(
+                "    [{}] {}",
+                if f.reproduced { "yes" } else { "no " },
+                f.claim
+            );
+        }
+        println!("  wrote {} (report.html, table1.csv, table2.csv, figures/, one folder per press) in {:.0} ms", args.out.display(), started.elapsed().as_secs_f64() * 1000.0);
+    }
+    Ok(())
+}

@@ -1,0 +1,100 @@
+//! The paper's Tables 1 and 2, film and simulation side by side.
+
+use crate::StudiedPress;
+use handstand::analysis::Analysis;
+
+/// One row: a label, its unit, and per press the (film, simulation) values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TableRow {
+    pub group: String,
+    pub parameter: &'static str,
+    pub unit: &'static str,
+    pub values: Vec<(f64, f64)>,
+}
+
+/// Rounds as `summary.json` does, so the tables equal the summaries they come from.
+pub fn round(v: f64, digits: i32) -> f64 {
+    let s = 10f64.powi(digits);
+    (v * s).round() / s
+}
+
+/// Table 1: wrist, shoulder and hip joint angles and CM position at IP, GHJF and FP.
+pub fn table1(presses: &[StudiedPress]) -> Vec<TableRow> {
+    let mut rows = Vec::new();
+    let Some(first) = presses.first() else {
+        return rows;
+    };
+    for (e, (event, _)) in first.study.film.phase_frames().into_iter().enumerate() {
+        for (r, (parameter, _)) in first
+            .study
+            .film
+            .phase_posture(0)
+            .rows()
+            .into_iter()
+            .enumerate()
+        {
+            let v = |a: &Analysis| {
+                round(
+                    a.phase_posture(a.phase_frames()[e].1).rows()[r]
+                        .1
+                        .to_degrees(),
+                    3,
+                )
+            };
+            rows.push(TableRow {
+                group: format!("At {event}"),
+                parameter,
+                unit: "deg",
+                values: presses
+                    .iter()
+                    .map(|p| (v(&p.study.film), v(&p.study.simulation)))
+                    .collect(),
+            });
+        }
+    }
+    rows
+}
+
+/// Table 2: total time and the shares before and after GHJF.
+pub fn table2(presses: &[StudiedPress]) -> Vec<TableRow> {
+    let row = |parameter, unit, digits, get: fn(&Analysis) -> f64| TableRow {
+        group: String::new(),
+        parameter,
+        unit,
+        values: presses
+            .iter()
+            .map(|p| {
+                (
+                    round(get(&p.study.film), digits),
+                    round(get(&p.study.simulation), digits),
+                )
+            })
+            .collect(),
+    };
+    vec![
+        row("Tot. time (TT)", "s", 4, |a| a.timing.total_time_s),
+        row("% of TT from IP to GHJF", "%", 2, |a| {
+            a.timing.pct_ip_to_ghjf
+        }),
+        row("% of TT from GHJF to FP", "%", 2, |a| {
+            a.timing.pct_ghjf_to_fp
+        }),
+    ]
+}
+
+/// CSV text: `group,parameter,unit,<id>_film,<id>_sim,...`.
+pub fn to_csv(rows: &[TableRow], presses: &[StudiedPress]) -> String {
+    let mut out = String::from("group,parameter,unit");
+    for p in presses {
+        out.push_str(&format!(",{0}_film,{0}_sim", p.id));
+    }
+    out.push('\n');
+    for r in rows {
+        out.push_str(&format!("{},{},{}", r.group, r.parameter, r.unit));
+        for (f, s) in &r.values {
+            out.push_str(&format!(",{f},{s}"));
+        }
+        out.push('\n');
+    }
+    out
+}

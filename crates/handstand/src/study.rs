@@ -1,0 +1,235 @@
+//! The paper's study of one press: the film analysed, its smooth simulation, and the
+//! simulations with a deeper pike; and the measures by which the paper compares them.
+
+use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions, Trial};
+use crate::segments::Subject;
+use crate::synthesis::{plan_like, simulate, PressPlan, SynthesisError};
+use std::fmt;
+
+/// A simulation with the hip angle at GHJF reduced, against its base simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HipVariant {
+    pub reduction_deg: f64,
+    pub analysis: Analysis,
+    /// Peak normalized shoulder torque of the variant minus the base's, % of planche.
+    pub peak_change_pct_points: f64,
+    /// Shoulder torque impulse (integral of |T| dt, IP to FP) of the variant relative to the
+    /// base's, %.
+    pub impulse_change_pct: f64,
+}
+
+/// Simulates the plan with each hip reduction (degrees) and compares with `base`.
+pub fn hip_variants(
+    subject: &Subject,
+    lengths_m: [f64; 3],
+    plan: &PressPlan,
+    base: &Analysis,
+    reductions_deg: &[f64],
+) -> Result<Vec<HipVariant>, SynthesisError> {
+    reductions_deg
+        .iter()
+        .map(|&d| {
+            let analysis = simulate(
+                subject,
+                lengths_m,
+                &plan.with_ghjf_hip_reduced(d.to_radians()),
+            )?;
+            Ok(HipVariant {
+                reduction_deg: d,
+                peak_change_pct_points: analysis.shoulder_peak().pct_planche
+                    - base.shoulder_peak().pct_planche,
+                impulse_change_pct: 100.0
+                    * (analysis.shoulder_impulse_nms() / base.shoulder_impulse_nms() - 1.0),
+                analysis,
+            })
+        })
+        .collect()
+}
+
+/// One press of the study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PressStudy {
+    pub film: Analysis,
+    pub plan: PressPlan,
+    pub simulation: Analysis,
+    /// Whether the film reached the handstand (else the simulation completes it).
+    pub completed: bool,
+    pub hip_variants: Vec<HipVariant>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum StudyError {
+    Film(AnalysisError),
+    Simulation(SynthesisError),
+}
+
+impl fmt::Display for StudyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StudyError::Film(e) => write!(f, "analysing the film: {e}"),
+            StudyError::Simulation(e) => write!(f, "simulating the press: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for StudyError {}
+
+/// Analyses a film, simulates it smoothly (`plan_like`), and simulates the hip variants.
+pub fn study_press(
+    trial: &Trial,
+    subject: &Subject,
+    opts: &AnalysisOptions,
+    sim_rate_hz: f64,
+    reductions_deg: &[f64],
+) -> Result<PressStudy, StudyError> {
+    let film = analyze(trial, subject, opts).map_err(StudyError::Film)?;
+    let lengths = film.model.links.map(|l| l.length_m);
+    let (plan, completed) = plan_like(&film, sim_rate_hz);
+    let simulation = simulate(subject, lengths, &plan).map_err(StudyError::Simulation)?;
+    let hip_variants = hip_variants(subject, lengths, &plan, &simulation, reductions_deg)
+        .map_err(StudyError::Simulation)?;
+    Ok(PressStudy {
+        film,
+        plan,
+        simulation,
+        completed,
+        hip_variants,
+    })
+}
+
+/// The measures the paper's findings are about, for one analysed press (IP to FP).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PressMeasures {
+    /// RMS angular acceleration of trunk and legs, rad/s²: how much their angular velocity
+    /// fluctuates.
+    pub velocity_fluctuation_rad_s2: f64,
+    /// RMS rate of change of the normalized shoulder torque, % of planche per s: how smooth
+    /// the torque is.
+    pub torque_roughness_pct_s: f64,
+    /// Peak normalized shoulder torque lies before GHJF.
+    pub peak_before_ghjf: bool,
+    pub peak_pct_planche: f64,
+    /// Normalized shoulder torque at FP, % of planche.
+    pub torque_at_fp_pct: f64,
+    /// CM height rise from IP to FP, m, and the largest drop below its running maximum.
+    pub cm_rise_m: f64,
+    pub cm_largest_drop_m: f64,
+    pub max_cm_horizontal_m: f64,
+    pub mean_cm_x_before_ghjf_m: f64,
+    pub mean_cm_x_after_ghjf_m: f64,
+}
+
+fn rms(v: impl Iterator<Item = f64>) -> f64 {
+    let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
+    (s / n.max(1) as f64).sqrt()
+}
+
+impl PressMeasures {
+    pub fn of(a: &Analysis) -> Self {
+        let (ip, g, fp) = (a.phases.ip, a.phases.ghjf, a.phases.fp);
+        let m = &a.frames[ip..=fp];
+        let torque_rate = m.windows(2).map(|w| {
+            (w[1].shoulder_pct_planche - w[0].shoulder_pct_planche) / (w[1].time_s - w[0].time_s)
+        });
+        let mut running_max = f64::MIN;
+        let mut drop: f64 = 0.0;
+        for f in m {
+            running_max = running_max.max(f.cm.y);
+            drop = drop.max(running_max - f.cm.y);
+        }
+        let mean_x = |s: &[crate::analysis::Frame]| {
+            s.iter().map(|f| f.cm.x).sum::<f64>() / s.len().max(1) as f64
+        };
+        let peak = a.shoulder_peak();
+        PressMeasures {
+            velocity_fluctuation_rad_s2: rms(m
+                .iter()
+                .flat_map(|f| [f.alpha_rad_s2[1], f.alpha_rad_s2[2]])),
+            torque_roughness_pct_s: rms(torque_rate),
+            peak_before_ghjf: peak.frame < g,
+            peak_pct_planche: peak.pct_planche,
+            torque_at_fp_pct: a.frames[fp].shoulder_pct_planche,
+            cm_rise_m: a.frames[fp].cm.y - a.frames[ip].cm.y,
+            cm_largest_drop_m: drop,
+            max_cm_horizontal_m: a.max_cm_horizontal_m(),
+            mean_cm_x_before_ghjf_m: mean_x(&a.frames[ip..g]),
+            mean_cm_x_after_ghjf_m: mean_x(&a.frames[g..=fp]),
+        }
+    }
+}
+
+/// A quantity sampled over a press, resampled at `n` evenly spaced points of normalized
+/// time from IP (0) to FP (1) by linear interpolation, to compare presses of different
+/// durations.
+pub fn over_normalized_time(
+    a: &Analysis,
+    n: usize,
+    value: impl Fn(&crate::analysis::Frame) -> f64,
+) -> Vec<f64> {
+    let (ip, fp) = (a.phases.ip, a.phases.fp);
+    let (t0, t1) = (a.frames[ip].time_s, a.frames[fp].time_s);
+    let m = &a.frames[ip..=fp];
+    (0..n)
+        .map(|i| {
+            let t = t0 + (t1 - t0) * i as f64 / (n - 1).max(1) as f64;
+            let k = m.partition_point(|f| f.time_s < t).clamp(1, m.len() - 1);
+            let (a0, a1) = (&m[k - 1], &m[k]);
+            let u = ((t - a0.time_s) / (a1.time_s - a0.time_s)).clamp(0.0, 1.0);
+            value(a0) + u * (value(a1) - value(a0))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::segments::dempster;
+    use crate::synthesis::{synthesize, PressPlan};
+
+    #[test]
+    fn a_study_of_a_simulated_press_simulates_it_again() {
+        // A smooth press studied as if filmed: its simulation has the same timing, and the
+        // deeper pikes change the peak torque by a few % of planche at most.
+        let d = f64::to_radians;
+        let subject = Subject::new(65.0, dempster());
+        let model = subject.body_model([0.6, 0.52, 0.9]).unwrap();
+        let plan = PressPlan::three_postures(
+            (d(10.0), d(90.0)),
+            (d(140.0), d(35.0)),
+            (d(180.0), d(180.0)),
+            6.0,
+            0.37,
+        );
+        let trial = synthesize(&model, &plan).unwrap().trial;
+        let mut s = subject.clone();
+        for (o, l) in s.overrides.iter_mut().zip([0.6, 0.52, 0.9]) {
+            o.length_m = Some(l);
+        }
+        let opts = AnalysisOptions {
+            cutoff: crate::analysis::CutoffChoice::None,
+            ..Default::default()
+        };
+        let st = study_press(&trial, &s, &opts, 100.0, &[5.0, 10.0]).unwrap();
+        assert!(st.completed);
+        assert!((st.simulation.timing.total_time_s - st.film.timing.total_time_s).abs() < 0.02);
+        assert_eq!(st.hip_variants.len(), 2);
+        let v = &st.hip_variants[1];
+        assert!(
+            v.reduction_deg == 10.0 && v.peak_change_pct_points.abs() < 10.0,
+            "{}",
+            v.peak_change_pct_points
+        );
+        let ghjf = v.analysis.phases.ghjf;
+        assert!(
+            (v.analysis.frames[ghjf].hip_angle_rad
+                - (st.plan.keys[st.plan.ghjf].hip_rad - d(10.0)))
+            .abs()
+                < 1e-9
+        );
+        let m = PressMeasures::of(&st.simulation);
+        assert!(m.max_cm_horizontal_m < 1e-9 && m.cm_rise_m > 0.3);
+        let norm = over_normalized_time(&st.simulation, 11, |f| f.time_s);
+        assert!((norm[0] - st.simulation.frames[st.simulation.phases.ip].time_s).abs() < 1e-12);
+        assert!((norm[10] - st.simulation.frames[st.simulation.phases.fp].time_s).abs() < 1e-12);
+    }
+}
