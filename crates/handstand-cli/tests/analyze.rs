@@ -1,0 +1,316 @@
+//! `handstand analyze` on the shipped example and on broken inputs.
+
+mod common;
+use common::*;
+
+const REQUIRED_COLUMNS: &str = "time_s, wrist_x_m, wrist_y_m, shoulder_x_m, shoulder_y_m, hip_x_m, hip_y_m, ankle_x_m, ankle_y_m, theta1_deg, theta2_deg, theta3_deg, shoulder_angle_deg, hip_angle_deg, omega1_rad_s, omega2_rad_s, omega3_rad_s, alpha1_rad_s2, alpha2_rad_s2, alpha3_rad_s2, cm_x_m, cm_y_m, cm_angle_deg, F_wrist_x_N, F_wrist_y_N, T_wrist_Nm, F_shoulder_x_N, F_shoulder_y_N, T_shoulder_Nm, F_hip_x_N, F_hip_y_N, T_hip_Nm, T_shoulder_pct_planche, balance_theta1_deg";
+
+#[test]
+fn analyze_writes_every_promised_column_and_key() {
+    let out = scratch("analyze_example");
+    let stdout = ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "--subject",
+        s(&example("subject1.toml")),
+        "--out",
+        s(&out),
+    ]);
+    assert!(
+        stdout.contains("SYNTHETIC") && stdout.contains("GHJF") && stdout.contains("% of planche"),
+        "{stdout}"
+    );
+    let (header, rows) = csv(&out.join("timeseries.csv"));
+    for c in REQUIRED_COLUMNS.split(", ") {
+        assert!(header.iter().any(|h| h == c), "missing column {c}");
+    }
+    let input_frames = std::fs::read_to_string(example("subject1.csv"))
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .count()
+        - 1;
+    assert_eq!(rows.len(), input_frames);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    let s = json(&out.join("summary.json"));
+    for key in [
+        "table",
+        "cutoff_hz",
+        "mirrored",
+        "planche_torque_Nm",
+        "peak_shoulder_pct_planche",
+        "peak_shoulder_at_shoulder_angle_deg",
+        "max_cm_horizontal_m",
+        "warnings",
+    ] {
+        assert!(!s[key].is_null() || key == "cutoff_hz", "missing {key}");
+    }
+    assert_eq!(s["table"], "dempster");
+    assert_eq!(s["cutoff_hz"], 2.0);
+    assert_eq!(s["synthetic"], true);
+    for link in ["arms", "trunk", "legs"] {
+        for k in ["mass_kg", "length_m", "com_m", "inertia_kgm2"] {
+            assert!(s["segments"][link][k].is_number(), "segments.{link}.{k}");
+        }
+    }
+    for e in ["ip", "ghjf", "fp"] {
+        assert!(s["phases"][e]["frame"].is_u64() && s["phases"][e]["time_s"].is_number());
+        for k in [
+            "wrist_angle_deg",
+            "shoulder_angle_deg",
+            "hip_angle_deg",
+            "cm_angle_deg",
+        ] {
+            assert!(s["table1"][e][k].is_number(), "table1.{e}.{k}");
+        }
+    }
+    for k in ["total_time_s", "pct_ip_to_ghjf", "pct_ghjf_to_fp"] {
+        assert!(s["table2"][k].is_number());
+    }
+    // The example was built with 6 s and 37 % before GHJF: the analysis finds them to a frame
+    // or two (1/32 s, 0.6 % of 6 s... the filter's smear of the onsets).
+    assert!((s["table2"]["total_time_s"].as_f64().unwrap() - 6.0).abs() < 0.1);
+    assert!((s["table2"]["pct_ip_to_ghjf"].as_f64().unwrap() - 37.0).abs() < 2.0);
+    // Balance in the example: CM within 5 cm of the wrist's vertical.
+    assert!(s["max_cm_horizontal_m"].as_f64().unwrap() < 0.05);
+}
+
+#[test]
+fn quiet_prints_nothing() {
+    let out = scratch("analyze_quiet");
+    assert_eq!(
+        ok(&[
+            "analyze",
+            s(&example("subject3.csv")),
+            "-s",
+            s(&example("subject3.toml")),
+            "-o",
+            s(&out),
+            "--quiet"
+        ]),
+        ""
+    );
+}
+
+#[test]
+fn cutoff_none_and_auto_are_reported() {
+    let out = scratch("analyze_cutoffs");
+    ok(&[
+        "analyze",
+        s(&example("subject2.csv")),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&out),
+        "-q",
+        "--cutoff",
+        "none",
+    ]);
+    assert!(json(&out.join("summary.json"))["cutoff_hz"].is_null());
+    ok(&[
+        "analyze",
+        s(&example("subject2.csv")),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&out),
+        "-q",
+        "--cutoff",
+        "auto",
+    ]);
+    let c = &json(&out.join("summary.json"))["cutoff_hz"];
+    for k in ["wrist_x", "ankle_y"] {
+        let hz = c[k].as_f64().unwrap();
+        assert!(hz > 0.3 && hz < 13.0, "{k}: {hz}");
+    }
+}
+
+/// Writes a trial derived from the example with `edit` applied to its data lines.
+fn edited_trial(
+    dir: &std::path::Path,
+    edit: impl Fn(usize, &str) -> Option<String>,
+) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(example("subject1.csv")).unwrap();
+    let lines: Vec<String> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .enumerate()
+        .filter_map(|(i, l)| edit(i, l))
+        .collect();
+    let path = dir.join("trial.csv");
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    path
+}
+
+#[test]
+fn mirrored_film_is_detected_and_gives_the_same_torques() {
+    let dir = scratch("analyze_mirror");
+    let flipped = edited_trial(&dir, |i, l| {
+        if i == 0 {
+            return Some(l.to_string());
+        }
+        let v: Vec<f64> = l.split(',').map(|c| c.parse().unwrap()).collect();
+        Some(
+            v.iter()
+                .enumerate()
+                .map(|(k, x)| {
+                    if k % 2 == 1 {
+                        format!("{}", -x)
+                    } else {
+                        format!("{x}")
+                    }
+                })
+                .collect::<Vec<_>>()
+                .join(","),
+        )
+    });
+    ok(&[
+        "analyze",
+        s(&flipped),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&dir.join("m")),
+        "-q",
+    ]);
+    ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&dir.join("d")),
+        "-q",
+    ]);
+    let (m, d) = (
+        json(&dir.join("m/summary.json")),
+        json(&dir.join("d/summary.json")),
+    );
+    assert_eq!(m["mirrored"], true);
+    assert_eq!(d["mirrored"], false);
+    assert_eq!(
+        m["peak_shoulder_pct_planche"],
+        d["peak_shoulder_pct_planche"]
+    );
+    assert!(m["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w.as_str().unwrap().contains("mirrored")));
+}
+
+#[test]
+fn frame_rate_and_units_options() {
+    let dir = scratch("analyze_fps_units");
+    // Drop the time column and give the coordinates in millimetres.
+    let mm = edited_trial(&dir, |i, l| {
+        let cells: Vec<&str> = l.split(',').skip(1).collect();
+        Some(if i == 0 {
+            cells.join(",")
+        } else {
+            cells
+                .iter()
+                .map(|c| format!("{}", c.parse::<f64>().unwrap() * 1000.0))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+    });
+    ok(&[
+        "analyze",
+        s(&mm),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&dir.join("mm")),
+        "-q",
+        "--fps",
+        "32",
+        "--units",
+        "mm",
+    ]);
+    ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&dir.join("m")),
+        "-q",
+    ]);
+    let (a, b) = (
+        json(&dir.join("mm/summary.json")),
+        json(&dir.join("m/summary.json")),
+    );
+    assert_eq!(a["phases"], b["phases"]);
+    let (pa, pb) = (
+        a["peak_shoulder_pct_planche"].as_f64().unwrap(),
+        b["peak_shoulder_pct_planche"].as_f64().unwrap(),
+    );
+    assert!((pa - pb).abs() < 0.05, "{pa} vs {pb}");
+}
+
+#[test]
+fn short_gaps_are_filled_and_reported() {
+    let dir = scratch("analyze_gaps");
+    let gappy = edited_trial(&dir, |i, l| {
+        let mut cells: Vec<String> = l.split(',').map(String::from).collect();
+        if (40..43).contains(&i) {
+            cells[3] = String::new();
+        }
+        if i == 60 {
+            cells[5] = "NaN".into();
+        }
+        Some(cells.join(","))
+    });
+    ok(&[
+        "analyze",
+        s(&gappy),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&dir),
+        "-q",
+    ]);
+    let s = json(&dir.join("summary.json"));
+    let gaps: Vec<String> = s["filled_gaps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| g.as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(gaps.len(), 2, "{gaps:?}");
+    assert!(
+        gaps[0].starts_with("shoulder_x: 3 frame(s)") && gaps[0].contains("line 41"),
+        "{gaps:?}"
+    );
+}
+
+#[test]
+fn swapped_markers_are_warned_about() {
+    let dir = scratch("analyze_swap");
+    // Swap the hip and ankle markers in one frame.
+    let swapped = edited_trial(&dir, |i, l| {
+        let mut c: Vec<String> = l.split(',').map(String::from).collect();
+        if i == 100 {
+            c.swap(5, 7);
+            c.swap(6, 8);
+        }
+        Some(c.join(","))
+    });
+    let stdout = ok(&[
+        "analyze",
+        s(&swapped),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&dir),
+    ]);
+    assert!(stdout.contains("swapped markers"), "{stdout}");
+    let w = json(&dir.join("summary.json"))["warnings"].to_string();
+    // The hip-to-ankle distance is the same either way round; the trunk, shoulder to "hip",
+    // jumps in frame 99 (line 101, the header being line 1).
+    assert!(
+        w.contains("trunk length (shoulder to hip)") && w.contains("frame 99"),
+        "{w}"
+    );
+}

@@ -1,0 +1,288 @@
+//! `handstand study`, `simulate` and `make-examples` end to end.
+
+mod common;
+use common::*;
+
+#[test]
+fn study_writes_every_file_it_promises() {
+    let out = scratch("study_smoke");
+    let stdout = ok(&["study", "--out", s(&out)]);
+    assert!(
+        stdout.contains("SYNTHETIC") && stdout.contains("findings of the paper reproduced"),
+        "{stdout}"
+    );
+    for f in ["report.html", "table1.csv", "table2.csv"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    for fig in [
+        "fig2_stick_figures",
+        "fig3_angular_velocity",
+        "fig4_center_of_mass",
+        "fig5_balance_wrist_angle",
+        "fig6_shoulder_torque",
+        "fig7_hip_variants",
+        "fig8_failed_press",
+    ] {
+        let svg = std::fs::read_to_string(out.join("figures").join(format!("{fig}.svg"))).unwrap();
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{fig}"
+        );
+        assert!(
+            svg.contains("(deg") || svg.contains("0.5 m"),
+            "{fig}: axes carry units"
+        );
+    }
+    for n in 1..=5 {
+        for sub in [
+            "film",
+            "simulation",
+            "simulation/hip_minus_5",
+            "simulation/hip_minus_10",
+        ] {
+            let d = out.join(format!("subject{n}")).join(sub);
+            assert!(
+                d.join("timeseries.csv").is_file() && d.join("summary.json").is_file(),
+                "{}",
+                d.display()
+            );
+        }
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains("SYNTHETIC DATA") && html.matches("<svg").count() == 7);
+    assert!(
+        !html.contains("http://")
+            || html.matches("http://").count()
+                == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(),
+        "self-contained: nothing fetched"
+    );
+    for claim in [
+        "parabolic",
+        "5 or 10 degrees",
+        "within about 5 cm",
+        "backward",
+    ] {
+        assert!(html.contains(claim), "report states the finding '{claim}'");
+    }
+}
+
+/// Finds the row of a table CSV.
+fn row<'a>(rows: &'a [Vec<String>], group: &str, parameter: &str) -> &'a [String] {
+    rows.iter()
+        .find(|r| r[0] == group && r[1] == parameter)
+        .unwrap_or_else(|| panic!("{group} {parameter}"))
+}
+
+#[test]
+fn study_tables_match_the_summaries_they_come_from() {
+    let out = scratch("study_tables");
+    ok(&["study", "--out", s(&out), "--quiet"]);
+    let (h1, t1) = csv(&out.join("table1.csv"));
+    let (h2, t2) = csv(&out.join("table2.csv"));
+    for n in 1..=5 {
+        for (kind, col) in [("film", "film"), ("simulation", "sim")] {
+            let sm = json(&out.join(format!("subject{n}/{kind}/summary.json")));
+            let c1 = h1
+                .iter()
+                .position(|h| *h == format!("subject{n}_{col}"))
+                .unwrap();
+            for (event, key) in [("At IP", "ip"), ("At GHJF", "ghjf"), ("At FP", "fp")] {
+                for (param, k) in [
+                    ("Wrist JA", "wrist_angle_deg"),
+                    ("Shoulder JA", "shoulder_angle_deg"),
+                    ("Hip JA", "hip_angle_deg"),
+                    ("CM position", "cm_angle_deg"),
+                ] {
+                    let v: f64 = row(&t1, event, param)[c1].parse().unwrap();
+                    assert_eq!(
+                        v,
+                        sm["table1"][key][k].as_f64().unwrap(),
+                        "subject{n} {kind} {event} {param}"
+                    );
+                }
+            }
+            let c2 = h2
+                .iter()
+                .position(|h| *h == format!("subject{n}_{col}"))
+                .unwrap();
+            for (param, k) in [
+                ("Tot. time (TT)", "total_time_s"),
+                ("% of TT from IP to GHJF", "pct_ip_to_ghjf"),
+                ("% of TT from GHJF to FP", "pct_ghjf_to_fp"),
+            ] {
+                let v: f64 = row(&t2, "", param)[c2].parse().unwrap();
+                assert_eq!(
+                    v,
+                    sm["table2"][k].as_f64().unwrap(),
+                    "subject{n} {kind} {param}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_examples_are_what_make_examples_writes() {
+    let out = scratch("make_examples");
+    ok(&["make-examples", "--out", s(&out)]);
+    for n in 1..=5 {
+        for ext in ["csv", "toml"] {
+            let name = format!("subject{n}.{ext}");
+            assert_eq!(
+                std::fs::read_to_string(out.join(&name)).unwrap(),
+                std::fs::read_to_string(example(&name)).unwrap(),
+                "examples/{name} is stale: run `handstand make-examples`"
+            );
+        }
+        let csv = std::fs::read_to_string(example(&format!("subject{n}.csv"))).unwrap();
+        assert!(
+            csv.starts_with("# SYNTHETIC"),
+            "subject{n}.csv says it is synthetic"
+        );
+    }
+}
+
+#[test]
+fn simulate_a_plan_with_hip_variants() {
+    let out = scratch("simulate_plan");
+    let stdout = ok(&[
+        "simulate",
+        "--plan",
+        s(&example("plan.toml")),
+        "--subject",
+        s(&example("subject1.toml")),
+        "--out",
+        s(&out),
+        "--hip-reduction",
+        "5,10",
+    ]);
+    assert!(stdout.contains("SIMULATED"));
+    let sm = json(&out.join("summary.json"));
+    assert_eq!(sm["synthetic"], true);
+    assert!((sm["table2"]["total_time_s"].as_f64().unwrap() - 6.0).abs() < 1e-9);
+    assert!((sm["table2"]["pct_ip_to_ghjf"].as_f64().unwrap() - 37.0).abs() < 0.01);
+    assert!((sm["table1"]["ghjf"]["hip_angle_deg"].as_f64().unwrap() - 35.0).abs() < 1e-3);
+    let v = sm["hip_variants"].as_array().unwrap();
+    assert_eq!(v.len(), 2);
+    for (variant, d) in v.iter().zip([5.0, 10.0]) {
+        assert_eq!(variant["reduction_deg"], d);
+        let folder = out.join(variant["folder"].as_str().unwrap());
+        let vs = json(&folder.join("summary.json"));
+        assert!(
+            (vs["table1"]["ghjf"]["hip_angle_deg"].as_f64().unwrap() - (35.0 - d)).abs() < 1e-3
+        );
+        // Change in peak as the summary states it: variant peak minus base peak.
+        let change = vs["peak_shoulder_pct_planche"].as_f64().unwrap()
+            - sm["peak_shoulder_pct_planche"].as_f64().unwrap();
+        assert!((change - variant["peak_change_pct_points"].as_f64().unwrap()).abs() < 0.01);
+    }
+    assert!(out.join("figures/hip_variants.svg").is_file());
+    // Same columns as analyze.
+    let (h, _) = csv(&out.join("timeseries.csv"));
+    let a = scratch("simulate_plan_analyze");
+    ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&a),
+        "-q",
+    ]);
+    assert_eq!(h, csv(&a.join("timeseries.csv")).0);
+}
+
+#[test]
+fn simulate_like_a_film_writes_both_and_a_comparison() {
+    let out = scratch("simulate_like");
+    ok(&[
+        "simulate",
+        "--like",
+        s(&example("subject3.csv")),
+        "--subject",
+        s(&example("subject3.toml")),
+        "--out",
+        s(&out),
+        "-q",
+    ]);
+    let (film, sim) = (
+        json(&out.join("film/summary.json")),
+        json(&out.join("summary.json")),
+    );
+    assert_eq!(film["synthetic"], true, "the example film is synthetic too");
+    for k in ["shoulder_angle_deg", "hip_angle_deg"] {
+        for e in ["ip", "ghjf", "fp"] {
+            let (a, b) = (
+                film["table1"][e][k].as_f64().unwrap(),
+                sim["table1"][e][k].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() < 1e-3, "{e} {k}: {a} vs {b}");
+        }
+    }
+    let (h, rows) = csv(&out.join("comparison.csv"));
+    assert_eq!(h[0], "pct_of_press");
+    assert_eq!(rows.len(), 101);
+    assert!(
+        out.join("figures/angular_velocity.svg").is_file()
+            && out.join("figures/shoulder_torque.svg").is_file()
+    );
+}
+
+#[test]
+fn bad_plans_name_the_key() {
+    let dir = scratch("simulate_bad");
+    let base = std::fs::read_to_string(example("plan.toml")).unwrap();
+    let cases = [
+        (
+            base.replace("pct_ip_to_ghjf = 37", "pct_ip_to_ghjf = 0"),
+            "key 'pct_ip_to_ghjf'",
+        ),
+        (
+            base.replace("time_s = 4.2", "time_s = 9"),
+            "key 'via[1].time_s'",
+        ),
+        (
+            base.replace("sample_rate_hz = 100", "sample_rate_hz = 100\nspeed = 2"),
+            "speed",
+        ),
+        (
+            base.replace(
+                "shoulder_deg = 140\nhip_deg = 35",
+                "shoulder_deg = 140\nhip_deg = 35\ncm_x_m = 3.0",
+            ),
+            "cannot be balanced",
+        ),
+    ];
+    for (i, (plan_text, expected)) in cases.iter().enumerate() {
+        let p = dir.join(format!("plan{i}.toml"));
+        std::fs::write(&p, plan_text).unwrap();
+        let o = handstand(&[
+            "simulate",
+            "--plan",
+            s(&p),
+            "--subject",
+            s(&example("subject1.toml")),
+            "--out",
+            s(&dir.join("o")),
+        ]);
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{expected}: {err}");
+        assert!(
+            err.contains(&format!("plan{i}.toml")) && err.contains(expected),
+            "{expected}: {err}"
+        );
+    }
+    // A subject without link lengths cannot be simulated from a plan.
+    let subj = dir.join("s.toml");
+    std::fs::write(&subj, "mass_kg = 60\n").unwrap();
+    let o = handstand(&[
+        "simulate",
+        "--plan",
+        s(&example("plan.toml")),
+        "--subject",
+        s(&subj),
+        "--out",
+        s(&dir.join("o")),
+    ]);
+    assert!(text(&o).1.contains("key 'arms.length_m'"), "{}", text(&o).1);
+}
