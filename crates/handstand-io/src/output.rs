@@ -47,8 +47,61 @@ pub const TIMESERIES_COLUMNS: [&str; 37] = [
     "T_wrist_pct_body_weight_m",
 ];
 
-/// Writes `timeseries.csv` to `w`. Numbers are written in the shortest form that reads back
-/// to the same f64; a frame with no balance angle has empty balance cells. `phase` is the
+/// Decimal places of `timeseries.csv`: 1 µm, 1 µrad, 1 mN, 1e-6 degree, far below any
+/// measurement's resolution.
+pub const DECIMALS: u32 = 6;
+
+/// Appends `v` with `DECIMALS` decimal places, trailing zeros dropped (`0.5`, `-12`,
+/// `3.141593`). Fixed-point formatting is several times faster than shortest round-trip
+/// formatting, which matters for trials of millions of frames; magnitudes of 1e12 and more
+/// (never physical here) fall back to the shortest round-trip form.
+pub fn push_fixed(out: &mut Vec<u8>, v: f64, fallback: &mut ryu::Buffer) {
+    const SCALE: u64 = 10u64.pow(DECIMALS);
+    if !(v.abs() < 1e12) {
+        out.extend_from_slice(fallback.format_finite(v).as_bytes());
+        return;
+    }
+    // Rounded half up on the magnitude; |v| SCALE < 1e18 fits a u64.
+    let scaled = (v.abs() * SCALE as f64 + 0.5) as u64;
+    if scaled == 0 {
+        out.push(b'0');
+        return;
+    }
+    // Built right to left: fraction without trailing zeros, point, integer part, sign.
+    let mut buf = [0u8; 32];
+    let mut pos = buf.len();
+    let (mut int, mut frac) = (scaled / SCALE, scaled % SCALE);
+    if frac != 0 {
+        let mut places = DECIMALS;
+        while frac % 10 == 0 {
+            frac /= 10;
+            places -= 1;
+        }
+        for _ in 0..places {
+            pos -= 1;
+            buf[pos] = b'0' + (frac % 10) as u8;
+            frac /= 10;
+        }
+        pos -= 1;
+        buf[pos] = b'.';
+    }
+    loop {
+        pos -= 1;
+        buf[pos] = b'0' + (int % 10) as u8;
+        int /= 10;
+        if int == 0 {
+            break;
+        }
+    }
+    if v < 0.0 {
+        pos -= 1;
+        buf[pos] = b'-';
+    }
+    out.extend_from_slice(&buf[pos..]);
+}
+
+/// Writes `timeseries.csv` to `w`, numbers by `push_fixed`; a frame with no balance angle
+/// has empty balance cells. `phase` is the
 /// movement phase the frame belongs to: `rest_before`, `ip_to_ghjf`, `ghjf_to_fp`, `rest_after`
 /// (IP, GHJF and FP frames start their phase).
 pub fn write_timeseries<W: Write>(w: &mut W, a: &Analysis) -> io::Result<()> {
@@ -64,7 +117,7 @@ pub fn write_timeseries<W: Write>(w: &mut W, a: &Analysis) -> io::Result<()> {
                 line.push(b',');
             }
             if v.is_finite() {
-                line.extend_from_slice(buf.format_finite(v).as_bytes());
+                push_fixed(line, v, &mut buf);
             }
         };
         put(&mut line, f.time_s);
@@ -126,6 +179,30 @@ pub struct SummaryContext {
     pub filled_gaps: Vec<String>,
     /// Warnings from reading the input, before the analysis's own.
     pub input_warnings: Vec<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_point_numbers_read_back_to_a_millionth() {
+        let mut buf = ryu::Buffer::new();
+        for (v, s) in [(0.5, "0.5"), (-12.0, "-12"), (std::f64::consts::PI, "3.141593"), (-0.0000004, "0"), (-0.0000006, "-0.000001"), (1e13, "10000000000000.0"), (123456.0000005, "123456.000001")] {
+            let mut out = Vec::new();
+            push_fixed(&mut out, v, &mut buf);
+            assert_eq!(String::from_utf8(out).unwrap(), s);
+        }
+        let mut seed = 7u64;
+        for _ in 0..10_000 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            let v = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((seed % 9) as i32);
+            let mut out = Vec::new();
+            push_fixed(&mut out, v, &mut buf);
+            let back: f64 = std::str::from_utf8(&out).unwrap().parse().unwrap();
+            assert!((back - v).abs() <= 0.5e-6 * (1.0 + 1e-9 * v.abs().max(1.0)), "{v} -> {back}");
+        }
+    }
 }
 
 fn round(v: f64, digits: i32) -> Value {

@@ -324,11 +324,6 @@ fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
                 }
             }
         }
-        for id in LinkId::ALL {
-            if p.link_lengths()[id.index()] < 1e-9 {
-                return Err(AnalysisError::ZeroLengthLink { link: id, frame });
-            }
-        }
     }
     for (k, w) in trial.time_s.windows(2).enumerate() {
         if !(w[1] > w[0]) || !w[1].is_finite() {
@@ -352,11 +347,11 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// more than it from one frame to the next, are reported: rigid links do not stretch.
 pub const LENGTH_TOLERANCE: f64 = 0.10;
 
-fn length_warnings(trial: &Trial, medians: &[f64; 3], time_s: &[f64]) -> Vec<String> {
+fn length_warnings(link_lengths: &[[f64; 3]], medians: &[f64; 3], time_s: &[f64]) -> Vec<String> {
     let mut out = Vec::new();
     for id in LinkId::ALL {
         let i = id.index();
-        let lengths: Vec<f64> = trial.postures.iter().map(|p| p.link_lengths()[i]).collect();
+        let lengths: Vec<f64> = link_lengths.iter().map(|l| l[i]).collect();
         let bad: Vec<usize> = (0..lengths.len())
             .filter(|&k| {
                 let off = (lengths[k] - medians[i]).abs() > LENGTH_TOLERANCE * medians[i];
@@ -411,6 +406,12 @@ pub fn analyze(
         MIN_FRAMES_FILTERED
     };
     validate(trial, needed)?;
+    let link_lengths: Vec<[f64; 3]> = trial.postures.iter().map(Posture::link_lengths).collect();
+    for (frame, l) in link_lengths.iter().enumerate() {
+        if let Some(id) = LinkId::ALL.into_iter().find(|id| l[id.index()] < 1e-9) {
+            return Err(AnalysisError::ZeroLengthLink { link: id, frame });
+        }
+    }
     let mut warnings = Vec::new();
     let time_s = &trial.time_s;
     let steps: Vec<f64> = time_s.windows(2).map(|w| w[1] - w[0]).collect();
@@ -436,9 +437,8 @@ pub fn analyze(
         warnings.push("the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame".into());
     }
 
-    let measured_lengths_m =
-        [0, 1, 2].map(|i| median(data.postures.iter().map(|p| p.link_lengths()[i]).collect()));
-    warnings.extend(length_warnings(&data, &measured_lengths_m, time_s));
+    let measured_lengths_m = [0, 1, 2].map(|i| median(link_lengths.iter().map(|l| l[i]).collect()));
+    warnings.extend(length_warnings(&link_lengths, &measured_lengths_m, time_s));
     let wrist_travel = data
         .postures
         .iter()

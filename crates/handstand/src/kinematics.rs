@@ -46,8 +46,9 @@ impl Kinematics {
 /// fraction of each digitized link, accelerations by second differences of their positions.
 pub fn kinematics(time_s: &[f64], postures: &[Posture], model: &BodyModel) -> Kinematics {
     let mut k = Kinematics::default();
+    let angles: Vec<[f64; 3]> = postures.iter().map(Posture::segment_angles).collect();
     for i in 0..3 {
-        let mut theta: Vec<f64> = postures.iter().map(|p| p.segment_angles()[i]).collect();
+        let mut theta: Vec<f64> = angles.iter().map(|a| a[i]).collect();
         unwrap(&mut theta);
         k.omega_rad_s[i] = first_derivative(time_s, &theta);
         k.alpha_rad_s2[i] = second_derivative(time_s, &theta);
