@@ -4,6 +4,7 @@
 pub mod error;
 pub mod output;
 pub mod plan_toml;
+pub mod formats;
 pub mod subject_toml;
 pub mod trial_csv;
 
