@@ -2,9 +2,9 @@
 //! itself lives in the `handstand` crate and does no I/O.
 
 pub mod error;
+pub mod formats;
 pub mod output;
 pub mod plan_toml;
-pub mod formats;
 pub mod subject_toml;
 pub mod trial_csv;
 

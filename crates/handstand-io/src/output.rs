@@ -188,7 +188,15 @@ mod tests {
     #[test]
     fn fixed_point_numbers_read_back_to_a_millionth() {
         let mut buf = ryu::Buffer::new();
-        for (v, s) in [(0.5, "0.5"), (-12.0, "-12"), (std::f64::consts::PI, "3.141593"), (-0.0000004, "0"), (-0.0000006, "-0.000001"), (1e13, "10000000000000.0"), (123456.0000005, "123456.000001")] {
+        for (v, s) in [
+            (0.5, "0.5"),
+            (-12.0, "-12"),
+            (std::f64::consts::PI, "3.141593"),
+            (-0.0000004, "0"),
+            (-0.0000006, "-0.000001"),
+            (1e13, "10000000000000.0"),
+            (123456.0000005, "123456.000001"),
+        ] {
             let mut out = Vec::new();
             push_fixed(&mut out, v, &mut buf);
             assert_eq!(String::from_utf8(out).unwrap(), s);
@@ -196,11 +204,15 @@ mod tests {
         let mut seed = 7u64;
         for _ in 0..10_000 {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-            let v = ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((seed % 9) as i32);
+            let v =
+                ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((seed % 9) as i32);
             let mut out = Vec::new();
             push_fixed(&mut out, v, &mut buf);
             let back: f64 = std::str::from_utf8(&out).unwrap().parse().unwrap();
-            assert!((back - v).abs() <= 0.5e-6 * (1.0 + 1e-9 * v.abs().max(1.0)), "{v} -> {back}");
+            assert!(
+                (back - v).abs() <= 0.5e-6 * (1.0 + 1e-9 * v.abs().max(1.0)),
+                "{v} -> {back}"
+            );
         }
     }
 }

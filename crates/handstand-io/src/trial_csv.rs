@@ -42,23 +42,52 @@ pub struct ReadOptions {
     pub max_gap_frames: usize,
 }
 
-/// A run of missing samples in one coordinate that was filled.
+/// Where a frame came from in its file: a text line, or a frame of a binary or multi-file
+/// recording (numbered from 0).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Location {
+    Line(usize),
+    Frame(usize),
+}
+
+impl Location {
+    /// `file:12` for a line, `file: frame 12` for a frame, to start an error message.
+    pub fn in_file(&self, file: &Path) -> String {
+        match self {
+            Location::Line(l) => format!("{}:{l}", file.display()),
+            Location::Frame(f) => format!("{}: frame {f}", file.display()),
+        }
+    }
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Location::Line(l) => write!(f, "line {l}"),
+            Location::Frame(k) => write!(f, "frame {k}"),
+        }
+    }
+}
+
+/// A run of missing (or outlying) samples in one coordinate that was filled.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FilledRun {
     pub coordinate: &'static str,
-    /// Frames (0-based) and the file lines they came from.
+    /// Frames (0-based) and where the first came from.
     pub first_frame: usize,
     pub frames: usize,
-    pub first_line: usize,
+    pub first_location: Location,
 }
 
 /// A trial as read, with what was done to it on the way in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedTrial {
     pub trial: Trial,
-    /// File line of each frame, for errors that the analysis finds later.
-    pub lines: Vec<usize>,
+    /// Where each frame came from, for errors that the analysis finds later.
+    pub locations: Vec<Location>,
     pub filled: Vec<FilledRun>,
+    /// What the reader noticed or decided (units, plane, scale, markers used, invalid points).
+    pub notes: Vec<String>,
 }
 
 fn is_missing(cell: &str) -> bool {
@@ -216,7 +245,7 @@ pub fn parse_trial(file: &Path, text: &str, opts: &ReadOptions) -> Result<Loaded
             coordinate: COORDINATE_NAMES[c],
             first_frame: g.start,
             frames: g.len,
-            first_line: lines[g.start],
+            first_location: Location::Line(lines[g.start]),
         }));
     }
     let postures = (0..time_s.len())
@@ -232,8 +261,9 @@ pub fn parse_trial(file: &Path, text: &str, opts: &ReadOptions) -> Result<Loaded
         .collect();
     Ok(LoadedTrial {
         trial: Trial { time_s, postures },
-        lines,
+        locations: lines.into_iter().map(Location::Line).collect(),
         filled,
+        notes: Vec::new(),
     })
 }
 
@@ -295,7 +325,7 @@ mod tests {
         assert_eq!(t.trial.postures[0].wrist, Vec2::new(7.0, 8.0));
         assert_eq!(t.trial.postures[1].ankle, Vec2::new(1.0, 2.0));
         assert_eq!(t.trial.time_s, vec![0.0, 0.1]);
-        assert_eq!(t.lines, vec![2, 3]);
+        assert_eq!(t.locations, vec![Location::Line(2), Location::Line(3)]);
     }
 
     #[test]
@@ -311,7 +341,7 @@ mod tests {
                 coordinate: "ankle_x",
                 first_frame: 1,
                 frames: 1,
-                first_line: 3
+                first_location: Location::Line(3)
             }]
         );
     }

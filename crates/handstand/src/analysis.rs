@@ -49,7 +49,8 @@ impl Trial {
             .collect()
     }
 
-    fn set_coordinate(&mut self, c: usize, values: &[f64]) {
+    /// Replaces coordinate `c` of every frame.
+    pub fn set_coordinate(&mut self, c: usize, values: &[f64]) {
         for (p, &v) in self.postures.iter_mut().zip(values) {
             let mut j = p.joints();
             if c.is_multiple_of(2) {

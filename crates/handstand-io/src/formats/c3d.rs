@@ -35,7 +35,10 @@ impl fmt::Display for C3dError {
 }
 
 fn fail<T>(offset: usize, message: impl Into<String>) -> Result<T, C3dError> {
-    Err(C3dError { offset, message: message.into() })
+    Err(C3dError {
+        offset,
+        message: message.into(),
+    })
 }
 
 /// One parameter's raw value.
@@ -83,7 +86,13 @@ impl Reader<'_> {
     fn slice(&self, at: usize, len: usize, what: &str) -> Result<&[u8], C3dError> {
         match self.bytes.get(at..at.saturating_add(len)) {
             Some(s) if at.checked_add(len).is_some() => Ok(s),
-            _ => fail(at, format!("file ends before {what} ({len} bytes expected, {} left)", self.bytes.len().saturating_sub(at))),
+            _ => fail(
+                at,
+                format!(
+                    "file ends before {what} ({len} bytes expected, {} left)",
+                    self.bytes.len().saturating_sub(at)
+                ),
+            ),
         }
     }
 
@@ -130,7 +139,13 @@ pub fn decode_f32(processor: Processor, b: [u8; 4]) -> f32 {
 fn text(bytes: &[u8]) -> String {
     // C3D text is ASCII in principle and Latin-1 in practice (SIMI's German descriptions):
     // Latin-1 bytes are the first 256 Unicode code points.
-    bytes.iter().map(|&b| b as char).collect::<String>().trim_end_matches(['\0', ' ']).trim().to_string()
+    bytes
+        .iter()
+        .map(|&b| b as char)
+        .collect::<String>()
+        .trim_end_matches(['\0', ' '])
+        .trim()
+        .to_string()
 }
 
 fn parse_parameters(r: &Reader, start: usize, end: usize) -> Result<Vec<Parameter>, C3dError> {
@@ -152,7 +167,11 @@ fn parse_parameters(r: &Reader, start: usize, end: usize) -> Result<Vec<Paramete
         } else if id > 0 {
             let kind = r.u8(off_pos + 2, "a parameter's type")? as i8;
             let ndims = r.u8(off_pos + 3, "a parameter's dimensions")? as usize;
-            let dims: Vec<usize> = r.slice(off_pos + 4, ndims, "a parameter's dimensions")?.iter().map(|&d| d as usize).collect();
+            let dims: Vec<usize> = r
+                .slice(off_pos + 4, ndims, "a parameter's dimensions")?
+                .iter()
+                .map(|&d| d as usize)
+                .collect();
             let count: usize = dims.iter().product();
             let at = off_pos + 4 + ndims;
             let value = match kind {
@@ -171,12 +190,23 @@ fn parse_parameters(r: &Reader, start: usize, end: usize) -> Result<Vec<Paramete
     }
     Ok(pending
         .into_iter()
-        .map(|(id, name, value)| Parameter { group: groups.iter().find(|g| g.0 == id).map(|g| g.1.clone()).unwrap_or_default(), name, value })
+        .map(|(id, name, value)| Parameter {
+            group: groups
+                .iter()
+                .find(|g| g.0 == id)
+                .map(|g| g.1.clone())
+                .unwrap_or_default(),
+            name,
+            value,
+        })
         .collect())
 }
 
 fn find<'a>(params: &'a [Parameter], group: &str, name: &str) -> Option<&'a ParamValue> {
-    params.iter().find(|p| p.group == group && p.name == name).map(|p| &p.value)
+    params
+        .iter()
+        .find(|p| p.group == group && p.name == name)
+        .map(|p| &p.value)
 }
 
 /// The strings of a char parameter (dims = [length, count]), with its continuations
@@ -208,22 +238,45 @@ fn number(params: &[Parameter], group: &str, name: &str) -> Option<f64> {
 /// Parses a whole C3D file.
 pub fn parse(bytes: &[u8]) -> Result<C3d, C3dError> {
     if bytes.len() < 512 {
-        return fail(0, format!("{} bytes: too short for a C3D header (512 bytes)", bytes.len()));
+        return fail(
+            0,
+            format!(
+                "{} bytes: too short for a C3D header (512 bytes)",
+                bytes.len()
+            ),
+        );
     }
     if bytes[1] != 0x50 {
-        return fail(1, format!("not a C3D file: byte 1 is 0x{:02x}, a C3D header has 0x50", bytes[1]));
+        return fail(
+            1,
+            format!(
+                "not a C3D file: byte 1 is 0x{:02x}, a C3D header has 0x50",
+                bytes[1]
+            ),
+        );
     }
     let param_block = bytes[0] as usize;
     if param_block == 0 {
-        return fail(0, "the header names parameter block 0 (blocks count from 1)");
+        return fail(
+            0,
+            "the header names parameter block 0 (blocks count from 1)",
+        );
     }
     let pstart = (param_block - 1) * 512;
-    let probe = Reader { bytes, processor: Processor::Intel };
+    let probe = Reader {
+        bytes,
+        processor: Processor::Intel,
+    };
     let processor = match probe.u8(pstart + 3, "the parameter section header")? {
         84 => Processor::Intel,
         85 => Processor::Dec,
         86 => Processor::Mips,
-        p => return fail(pstart + 3, format!("processor type {p}: expected 84 (Intel), 85 (DEC) or 86 (SGI/MIPS)")),
+        p => {
+            return fail(
+                pstart + 3,
+                format!("processor type {p}: expected 84 (Intel), 85 (DEC) or 86 (SGI/MIPS)"),
+            )
+        }
     };
     let r = Reader { bytes, processor };
     let nblocks = r.u8(pstart + 2, "the parameter section header")? as usize;
@@ -238,15 +291,22 @@ pub fn parse(bytes: &[u8]) -> Result<C3d, C3dError> {
     let header_start = r.u16(16, "the header")? as usize;
     let header_rate = r.f32(20, "the header")? as f64;
 
-    let points = number(&parameters, "POINT", "USED").map_or(header_points, |u| (u as i64 as u16) as usize);
+    let points =
+        number(&parameters, "POINT", "USED").map_or(header_points, |u| (u as i64 as u16) as usize);
     let scale = number(&parameters, "POINT", "SCALE").unwrap_or(header_scale);
-    let rate_hz = number(&parameters, "POINT", "RATE").filter(|r| *r > 0.0).unwrap_or(header_rate);
-    let data_block = number(&parameters, "POINT", "DATA_START").map_or(header_start, |d| (d as i64 as u16) as usize);
+    let rate_hz = number(&parameters, "POINT", "RATE")
+        .filter(|r| *r > 0.0)
+        .unwrap_or(header_rate);
+    let data_block = number(&parameters, "POINT", "DATA_START")
+        .map_or(header_start, |d| (d as i64 as u16) as usize);
     if !(rate_hz.is_finite() && rate_hz > 0.0) {
         return fail(20, format!("frame rate {rate_hz} is not a positive number"));
     }
     if last < first {
-        return fail(8, format!("last frame {last} is before the first frame {first}"));
+        return fail(
+            8,
+            format!("last frame {last} is before the first frame {first}"),
+        );
     }
     if data_block == 0 {
         return fail(16, "the data start block is 0 (blocks count from 1)");
@@ -284,8 +344,23 @@ pub fn parse(bytes: &[u8]) -> Result<C3d, C3dError> {
     }
     let labels = strings(&parameters, "POINT", "LABELS");
     let descriptions = strings(&parameters, "POINT", "DESCRIPTIONS");
-    let units = strings(&parameters, "POINT", "UNITS").into_iter().next().filter(|u| !u.is_empty());
-    Ok(C3d { processor, float_data, rate_hz, first_frame: first, scale, labels, descriptions, units, coords, valid, parameters })
+    let units = strings(&parameters, "POINT", "UNITS")
+        .into_iter()
+        .next()
+        .filter(|u| !u.is_empty());
+    Ok(C3d {
+        processor,
+        float_data,
+        rate_hz,
+        first_frame: first,
+        scale,
+        labels,
+        descriptions,
+        units,
+        coords,
+        valid,
+        parameters,
+    })
 }
 
 #[cfg(test)]
@@ -313,4 +388,118 @@ mod tests {
         b[512 + 2] = 200;
         assert!(parse(&b).is_err());
     }
+}
+
+/// The metres per unit of a C3D unit string.
+fn unit_scale(units: &str) -> Option<f64> {
+    match units.trim().to_ascii_lowercase().as_str() {
+        "mm" => Some(0.001),
+        "cm" => Some(0.01),
+        "m" => Some(1.0),
+        _ => None,
+    }
+}
+
+/// The file's points as a marker set. Invalid points (negative residual) become missing
+/// unless `trust_invalid`; `units_m` (metres per unit) overrides or replaces POINT:UNITS.
+pub fn to_markers(
+    c: &C3d,
+    trust_invalid: bool,
+    units_m: Option<f64>,
+) -> Result<super::markers::MarkerSet, String> {
+    let points = c.coords.first().map_or(0, |f| f.len());
+    let mut notes = Vec::new();
+    let label = |p: usize| {
+        c.labels
+            .get(p)
+            .cloned()
+            .unwrap_or_else(|| format!("point{}", p + 1))
+    };
+    let mut names: Vec<Vec<String>> = (0..points).map(|p| vec![label(p)]).collect();
+    for (p, n) in names.iter_mut().enumerate() {
+        if let Some(d) = c
+            .descriptions
+            .get(p)
+            .filter(|d| !d.is_empty() && **d != n[0])
+        {
+            n.push(d.clone());
+        }
+    }
+    let mut repeated: Vec<String> = Vec::new();
+    for p in 0..points {
+        let l = label(p);
+        if (0..p).any(|q| label(q) == l) && !repeated.contains(&l) {
+            repeated.push(l);
+        }
+    }
+    if !repeated.is_empty() {
+        notes.push(format!(
+            "POINT:LABELS repeats {}: name such points by their POINT:DESCRIPTIONS",
+            repeated
+                .iter()
+                .map(|l| format!("'{l}'"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    let total = c.valid.len() * points;
+    let invalid = c.valid.iter().flatten().filter(|v| !**v).count();
+    if invalid > 0 {
+        let share = 100.0 * invalid as f64 / total.max(1) as f64;
+        if invalid == total && !trust_invalid {
+            return Err(format!(
+                "every point of every frame is flagged invalid (residual word negative), as SIMI writes its files: give --trust-invalid to use the coordinates anyway"
+            ));
+        }
+        notes.push(if trust_invalid {
+            format!("{invalid} of {total} point samples ({share:.1} %) are flagged invalid (negative residual); their coordinates were used as asked (--trust-invalid)")
+        } else {
+            format!("{invalid} of {total} point samples ({share:.1} %) are flagged invalid (negative residual) and treated as missing")
+        });
+    }
+    let file_units = c.units.as_deref().and_then(unit_scale);
+    let metres_per_unit = match (units_m, &c.units, file_units) {
+        (Some(u), Some(text), Some(f)) if (u - f).abs() > 1e-12 => {
+            notes.push(format!("POINT:UNITS says '{text}'; --units overrides it"));
+            u
+        }
+        (Some(u), _, _) => u,
+        (None, _, Some(f)) => f,
+        (None, Some(text), None) => {
+            return Err(format!(
+                "POINT:UNITS '{text}' is not m, cm or mm: give --units"
+            ))
+        }
+        (None, None, _) => return Err(
+            "POINT:UNITS is missing, so the coordinates' unit is unknown: give --units m, cm or mm"
+                .into(),
+        ),
+    };
+    if c.units.is_none() {
+        notes.push("POINT:UNITS is missing; the unit given with --units was used".into());
+    }
+    let pts: Vec<Vec<[f64; 3]>> = (0..points)
+        .map(|p| {
+            c.coords
+                .iter()
+                .zip(&c.valid)
+                .map(|(f, v)| {
+                    if v[p] || trust_invalid {
+                        f[p]
+                    } else {
+                        [f64::NAN; 3]
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    Ok(super::markers::MarkerSet {
+        time_s: (0..c.coords.len()).map(|k| k as f64 / c.rate_hz).collect(),
+        names,
+        points: pts,
+        three_d: true,
+        metres_per_unit: Some(metres_per_unit),
+        y_down: false,
+        notes,
+    })
 }

@@ -55,7 +55,11 @@ pub enum Calibration {
     /// Metres per file unit.
     Scale(f64),
     /// Two points (file units, after projection to the plane) a known distance apart, m.
-    TwoPoints { a: (f64, f64), b: (f64, f64), distance_m: f64 },
+    TwoPoints {
+        a: (f64, f64),
+        b: (f64, f64),
+        distance_m: f64,
+    },
     /// Scale so that the median arm + trunk + legs lengths equal this total, m (the
     /// subject's segment lengths).
     TotalLength(f64),
@@ -73,13 +77,21 @@ pub struct MarkerOptions {
 
 impl Default for MarkerOptions {
     fn default() -> Self {
-        MarkerOptions { names: [None, None, None, None], side: Side::Right, plane: Plane::Auto, calibration: Calibration::FileUnits }
+        MarkerOptions {
+            names: [None, None, None, None],
+            side: Side::Right,
+            plane: Plane::Auto,
+            calibration: Calibration::FileUnits,
+        }
     }
 }
 
 /// Lowercase letters and digits only: `R_Wrist`, `RWrist` and `right wrist` compare alike.
 pub fn normalize(name: &str) -> String {
-    name.chars().filter(|c| c.is_alphanumeric()).flat_map(char::to_lowercase).collect()
+    name.chars()
+        .filter(|c| c.is_alphanumeric())
+        .flat_map(char::to_lowercase)
+        .collect()
 }
 
 /// Words for each joint across the common layouts (OpenPose, MediaPipe, Vicon Plug-in Gait,
@@ -94,7 +106,11 @@ fn joint_words(joint: usize) -> &'static [&'static str] {
 }
 
 fn side_words(left: bool) -> &'static [&'static str] {
-    if left { &["l", "left", "li", "links"] } else { &["r", "right", "re", "rechts"] }
+    if left {
+        &["l", "left", "li", "links"]
+    } else {
+        &["r", "right", "re", "rechts"]
+    }
 }
 
 /// The default names for a joint on one side: side word before or after the joint word.
@@ -112,7 +128,9 @@ fn default_names(joint: usize, left: bool) -> Vec<String> {
 /// Markers whose names (normalized) equal one of `wanted` (normalized).
 fn matching(set: &MarkerSet, wanted: &[String]) -> Vec<usize> {
     let wanted: Vec<String> = wanted.iter().map(|w| normalize(w)).collect();
-    (0..set.names.len()).filter(|&m| set.names[m].iter().any(|n| wanted.contains(&normalize(n)))).collect()
+    (0..set.names.len())
+        .filter(|&m| set.names[m].iter().any(|n| wanted.contains(&normalize(n))))
+        .collect()
 }
 
 /// Which marker(s) stand for each joint: one index, or two to average.
@@ -120,7 +138,16 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<[Vec<usize>; 4],
     let pick = |joint: usize, left: bool| -> Result<usize, String> {
         let (wanted, what) = match &opts.names[joint] {
             Some(n) => (vec![n.clone()], format!("'{n}'")),
-            None => (default_names(joint, left), format!("a {} {} marker (e.g. {}{})", if left { "left" } else { "right" }, JOINTS[joint], if left { "L" } else { "R" }, capitalize(JOINTS[joint]))),
+            None => (
+                default_names(joint, left),
+                format!(
+                    "a {} {} marker (e.g. {}{})",
+                    if left { "left" } else { "right" },
+                    JOINTS[joint],
+                    if left { "L" } else { "R" },
+                    capitalize(JOINTS[joint])
+                ),
+            ),
         };
         let hits = matching(set, &wanted);
         match hits.as_slice() {
@@ -134,7 +161,10 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<[Vec<usize>; 4],
             many => Err(format!(
                 "{what} matches {} markers ({}): name the {} marker exactly with --markers",
                 many.len(),
-                many.iter().map(|&m| set.names[m].join(" / ")).collect::<Vec<_>>().join(", "),
+                many.iter()
+                    .map(|&m| set.names[m].join(" / "))
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 JOINTS[joint]
             )),
         }
@@ -153,12 +183,18 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<[Vec<usize>; 4],
 
 fn capitalize(s: &str) -> String {
     let mut c = s.chars();
-    c.next().map(|f| f.to_uppercase().chain(c).collect()).unwrap_or_default()
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
 }
 
 fn marker_list(set: &MarkerSet) -> String {
     let names: Vec<String> = set.names.iter().take(40).map(|n| n.join(" / ")).collect();
-    let more = if set.names.len() > 40 { format!(", and {} more", set.names.len() - 40) } else { String::new() };
+    let more = if set.names.len() > 40 {
+        format!(", and {} more", set.names.len() - 40)
+    } else {
+        String::new()
+    };
     format!("{}{more}", names.join(", "))
 }
 
@@ -185,13 +221,21 @@ fn spread(v: impl Iterator<Item = f64>) -> f64 {
         lo = lo.min(x);
         hi = hi.max(x);
     }
-    if hi >= lo { hi - lo } else { 0.0 }
+    if hi >= lo {
+        hi - lo
+    } else {
+        0.0
+    }
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.retain(|x| x.is_finite());
     v.sort_by(f64::total_cmp);
-    if v.is_empty() { f64::NAN } else { v[v.len() / 2] }
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v[v.len() / 2]
+    }
 }
 
 /// Builds the trial: the chosen markers (averaged for `Side::Mean`), projected on the plane,
@@ -220,7 +264,15 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
     let (h, v, plane_name) = if set.three_d {
         let plane = match opts.plane {
             Plane::Auto => {
-                let s: Vec<f64> = (0..3).map(|axis| spread(joint_xyz.iter().flat_map(|j| j.iter().map(move |p| p[axis])))).collect();
+                let s: Vec<f64> = (0..3)
+                    .map(|axis| {
+                        spread(
+                            joint_xyz
+                                .iter()
+                                .flat_map(|j| j.iter().map(move |p| p[axis])),
+                        )
+                    })
+                    .collect();
                 let narrow = (0..3).min_by(|&a, &b| s[a].total_cmp(&s[b])).unwrap_or(2);
                 let p = [Plane::Yz, Plane::Xz, Plane::Xy][narrow];
                 notes.push(format!("plane chosen automatically: {} (the joints spread {:.3}, {:.3}, {:.3} along x, y, z)", plane_axes(p).2, s[0], s[1], s[2]));
@@ -234,7 +286,10 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
         (0, 1, None)
     };
     let flip = if set.y_down { -1.0 } else { 1.0 };
-    let planar: Vec<Vec<Vec2>> = joint_xyz.iter().map(|j| j.iter().map(|p| Vec2::new(p[h], flip * p[v])).collect()).collect();
+    let planar: Vec<Vec<Vec2>> = joint_xyz
+        .iter()
+        .map(|j| j.iter().map(|p| Vec2::new(p[h], flip * p[v])).collect())
+        .collect();
     let metres_per_unit = match opts.calibration {
         Calibration::Scale(s) => s,
         Calibration::TwoPoints { a, b, distance_m } => {
@@ -254,7 +309,9 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
         Calibration::FileUnits => set.metres_per_unit.ok_or("the coordinates are in pixels or unknown units: give a calibration (--scale, --calibrate or --calibrate-from-subject) or --units")?,
     };
     if !(metres_per_unit.is_finite() && metres_per_unit > 0.0) {
-        return Err(format!("the scale {metres_per_unit} m per unit is not a positive number"));
+        return Err(format!(
+            "the scale {metres_per_unit} m per unit is not a positive number"
+        ));
     }
     if set.metres_per_unit.is_none() || !matches!(opts.calibration, Calibration::FileUnits) {
         notes.push(format!("scale: {metres_per_unit:.6} m per file unit"));
@@ -262,8 +319,24 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
     let postures = (0..frames)
         .map(|f| Posture::from_joints([0, 1, 2, 3].map(|j| planar[j][f] * metres_per_unit)))
         .collect();
-    let markers = chosen.map(|ms| ms.iter().map(|&m| set.names[m][0].clone()).collect::<Vec<_>>().join(" + "));
-    Ok((Trial { time_s: set.time_s.clone(), postures }, Conversion { markers, plane: plane_name, metres_per_unit, notes }))
+    let markers = chosen.map(|ms| {
+        ms.iter()
+            .map(|&m| set.names[m][0].clone())
+            .collect::<Vec<_>>()
+            .join(" + ")
+    });
+    Ok((
+        Trial {
+            time_s: set.time_s.clone(),
+            postures,
+        },
+        Conversion {
+            markers,
+            plane: plane_name,
+            metres_per_unit,
+            notes,
+        },
+    ))
 }
 
 /// A Hampel filter on one coordinate: a sample further than `n_sigmas` robust standard
@@ -299,7 +372,15 @@ mod tests {
         MarkerSet {
             time_s: (0..frames).map(|k| k as f64).collect(),
             names: names.iter().map(|n| vec![n.to_string()]).collect(),
-            points: names.iter().enumerate().map(|(i, _)| (0..frames).map(|f| [i as f64, f as f64, 0.5 * i as f64]).collect()).collect(),
+            points: names
+                .iter()
+                .enumerate()
+                .map(|(i, _)| {
+                    (0..frames)
+                        .map(|f| [i as f64, f as f64, 0.5 * i as f64])
+                        .collect()
+                })
+                .collect(),
             three_d: true,
             metres_per_unit: Some(0.001),
             ..Default::default()
@@ -308,7 +389,12 @@ mod tests {
 
     #[test]
     fn default_names_across_layouts() {
-        for names in [["RWrist", "RShoulder", "RHip", "RAnkle"], ["right_wrist", "right_shoulder", "right_hip", "right_ankle"], ["Handgelenk re", "Schulter re", "Hüfte re", "Knöchel re"], ["RWRA", "RSHO", "RGTR", "RANK"]] {
+        for names in [
+            ["RWrist", "RShoulder", "RHip", "RAnkle"],
+            ["right_wrist", "right_shoulder", "right_hip", "right_ankle"],
+            ["Handgelenk re", "Schulter re", "Hüfte re", "Knöchel re"],
+            ["RWRA", "RSHO", "RGTR", "RANK"],
+        ] {
             let mut all = names.to_vec();
             all.extend(["LWrist", "Nose"]);
             let r = resolve(&set(&all), &MarkerOptions::default()).unwrap();
@@ -318,23 +404,54 @@ mod tests {
 
     #[test]
     fn mean_side_and_explicit_names() {
-        let s = set(&["LWrist", "RWrist", "LShoulder", "RShoulder", "LHip", "RHip", "LAnkle", "RAnkle"]);
-        let r = resolve(&s, &MarkerOptions { side: Side::Mean, ..Default::default() }).unwrap();
+        let s = set(&[
+            "LWrist",
+            "RWrist",
+            "LShoulder",
+            "RShoulder",
+            "LHip",
+            "RHip",
+            "LAnkle",
+            "RAnkle",
+        ]);
+        let r = resolve(
+            &s,
+            &MarkerOptions {
+                side: Side::Mean,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         assert_eq!(r[0], vec![0, 1]);
-        let (t, c) = to_trial(&s, &MarkerOptions { side: Side::Mean, plane: Plane::Xy, ..Default::default() }).unwrap();
-        assert!((t.postures[0].wrist.x - 0.0005).abs() < 1e-12, "mean of x = 0 and 1 mm");
+        let (t, c) = to_trial(
+            &s,
+            &MarkerOptions {
+                side: Side::Mean,
+                plane: Plane::Xy,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(
+            (t.postures[0].wrist.x - 0.0005).abs() < 1e-12,
+            "mean of x = 0 and 1 mm"
+        );
         assert_eq!(c.markers[0], "LWrist + RWrist");
         let mut o = MarkerOptions::default();
         o.names[3] = Some("lankle".into());
         assert_eq!(resolve(&s, &o).unwrap()[3], vec![6]);
         o.names[3] = Some("toe".into());
-        assert!(resolve(&s, &o).unwrap_err().contains("no marker matches 'toe' for the ankle"));
+        assert!(resolve(&s, &o)
+            .unwrap_err()
+            .contains("no marker matches 'toe' for the ankle"));
     }
 
     #[test]
     fn duplicate_names_are_ambiguous() {
         let s = set(&["RWrist", "RWrist", "RShoulder", "RHip", "RAnkle"]);
-        assert!(resolve(&s, &MarkerOptions::default()).unwrap_err().contains("matches 2 markers"));
+        assert!(resolve(&s, &MarkerOptions::default())
+            .unwrap_err()
+            .contains("matches 2 markers"));
     }
 
     #[test]
@@ -357,11 +474,23 @@ mod tests {
         s.metres_per_unit = None;
         s.y_down = true;
         s.three_d = false;
-        assert!(to_trial(&s, &MarkerOptions::default()).unwrap_err().contains("calibration"));
-        let o = MarkerOptions { calibration: Calibration::TwoPoints { a: (0.0, 0.0), b: (300.0, 400.0), distance_m: 1.0 }, ..Default::default() };
+        assert!(to_trial(&s, &MarkerOptions::default())
+            .unwrap_err()
+            .contains("calibration"));
+        let o = MarkerOptions {
+            calibration: Calibration::TwoPoints {
+                a: (0.0, 0.0),
+                b: (300.0, 400.0),
+                distance_m: 1.0,
+            },
+            ..Default::default()
+        };
         let (t, c) = to_trial(&s, &o).unwrap();
         assert!((c.metres_per_unit - 0.002).abs() < 1e-15);
-        assert!((t.postures[2].wrist.y + 0.004).abs() < 1e-12, "image y is flipped: frame 2, y = 2 px down");
+        assert!(
+            (t.postures[2].wrist.y + 0.004).abs() < 1e-12,
+            "image y is flipped: frame 2, y = 2 px down"
+        );
     }
 
     #[test]

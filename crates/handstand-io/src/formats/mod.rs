@@ -1,4 +1,8 @@
 //! Readers for the files people really have: motion capture, video keypoints, digitizing exports.
 
 pub mod c3d;
+pub mod keypoints;
+pub mod kinovea;
+pub mod load;
 pub mod markers;
+pub mod trc;
