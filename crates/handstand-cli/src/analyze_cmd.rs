@@ -1,6 +1,7 @@
 //! `handstand analyze`: a digitized press in; joint torques, balance and phases out.
 
 use crate::failure::{io_failure, Failure};
+use crate::input::{load_trial, InputArgs};
 use crate::text_summary::print_summary;
 use clap::{Args, ValueEnum};
 use handstand::analysis::{
@@ -10,25 +11,38 @@ use handstand::gaps::DEFAULT_MAX_GAP_FRAMES;
 use handstand::phases::PhaseOptions;
 use handstand_io::output::{summary, write_timeseries, SummaryContext};
 use handstand_io::subject_toml::{read_subject, LoadedSubject};
-use handstand_io::trial_csv::{read_trial, LoadedTrial, ReadOptions, Units};
+use handstand_io::trial_csv::LoadedTrial;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug, Clone)]
 pub struct AnalyzeArgs {
-    /// Trial CSV: a header row, then one row per frame, with columns time (s),
-    /// wrist_x, wrist_y, shoulder_x, shoulder_y, hip_x, hip_y, ankle_x, ankle_y in any order.
-    pub trial: PathBuf,
+    /// Trials: handstand CSV (time, wrist_x, wrist_y, shoulder_x, ... in any order), OpenSim
+    /// TRC, C3D, a folder of OpenPose JSON files, MediaPipe CSV/JSON or a Kinovea export.
+    /// Several files, or a folder of them, are analysed in parallel.
+    #[arg(required = true)]
+    pub trials: Vec<PathBuf>,
 
     /// Subject TOML: mass_kg (required), table (dempster, de_leva_male, de_leva_female) and
-    /// optional [arms], [trunk], [legs] overrides (see the README).
+    /// optional [arms], [trunk], [legs] overrides (see the README). With several trials, a
+    /// TOML file beside a trial with the same name (press.csv, press.toml) takes precedence.
     #[arg(long, short)]
-    pub subject: PathBuf,
+    pub subject: Option<PathBuf>,
 
-    /// Output folder for timeseries.csv and summary.json (created if missing).
+    /// Output folder for timeseries.csv and summary.json (created if missing); with several
+    /// trials, one folder per trial inside it and trials.csv, a table of all of them.
     #[arg(long, short)]
     pub out: PathBuf,
+
+    /// Also write OpenSim storage files: angles.sto (joint angles, inDegrees=yes) and
+    /// loads.sto (joint forces and moments with OpenSim's inverse-dynamics names).
+    #[arg(long)]
+    pub sto: bool,
+
+    /// Also write markers.trc: the filtered planar joint coordinates, for OpenSim.
+    #[arg(long)]
+    pub trc: bool,
 
     #[command(flatten)]
     pub input: AnalysisInputArgs,
@@ -45,14 +59,6 @@ pub struct AnalysisInputArgs {
     /// coordinate by Winter's residual analysis, or "none" to use the coordinates as they are.
     #[arg(long, default_value = "2", value_parser = parse_cutoff)]
     pub cutoff: CutoffChoice,
-
-    /// Frame rate (frames/s) for trials without a time column.
-    #[arg(long)]
-    pub fps: Option<f64>,
-
-    /// Unit of the coordinates in the trial.
-    #[arg(long, value_enum, default_value_t = UnitArg::M)]
-    pub units: UnitArg,
 
     /// Which way the gymnast faces: auto detects it from the trunk's rotation; data filmed
     /// facing -x is mirrored (x -> -x) and the output says so.
@@ -78,13 +84,9 @@ pub struct AnalysisInputArgs {
     /// Longest run of missing samples (frames) filled by linear interpolation; longer gaps are an error.
     #[arg(long, default_value_t = DEFAULT_MAX_GAP_FRAMES)]
     pub max_gap: usize,
-}
 
-#[derive(ValueEnum, Clone, Copy, Debug)]
-pub enum UnitArg {
-    M,
-    Cm,
-    Mm,
+    #[command(flatten)]
+    pub formats: InputArgs,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug)]
@@ -126,29 +128,21 @@ impl AnalysisInputArgs {
             },
         }
     }
-
-    pub fn read_options(&self) -> ReadOptions {
-        let units = match self.units {
-            UnitArg::M => Units::Metres,
-            UnitArg::Cm => Units::Centimetres,
-            UnitArg::Mm => Units::Millimetres,
-        };
-        ReadOptions {
-            units,
-            fps: self.fps,
-            max_gap_frames: self.max_gap,
-        }
-    }
 }
 
 /// An analysis error, placed in the trial file where it has a frame.
 pub fn placed(file: &Path, loaded: &LoadedTrial, e: AnalysisError) -> Failure {
-    let line = |frame: usize| loaded.lines.get(frame).copied().unwrap_or(0);
+    let at = |frame: usize| {
+        loaded
+            .locations
+            .get(frame)
+            .map_or_else(|| file.display().to_string(), |l| l.in_file(file))
+    };
     Failure(match &e {
         AnalysisError::NotFinite { frame, .. }
         | AnalysisError::TimeNotIncreasing { frame }
         | AnalysisError::ZeroLengthLink { frame, .. } => {
-            format!("{}:{}: {e}", file.display(), line(*frame))
+            format!("{}: {e}", at(*frame))
         }
         AnalysisError::Segment(_) => format!(
             "{}: {e} (from the subject and the trial's segment lengths)",
@@ -158,24 +152,24 @@ pub fn placed(file: &Path, loaded: &LoadedTrial, e: AnalysisError) -> Failure {
     })
 }
 
-/// Summary context for a trial read from a file: its gaps, and whether it is one of the
-/// project's synthetic presses.
+/// Summary context for a trial read from a file: its gaps, what the reader noticed, and
+/// whether it is one of the project's synthetic presses.
 pub fn context(
     path: &Path,
     loaded: &LoadedTrial,
     subject: &LoadedSubject,
     synthetic: bool,
 ) -> SummaryContext {
-    let filled_gaps = loaded
+    let filled_gaps: Vec<String> = loaded
         .filled
         .iter()
         .map(|g| {
             format!(
-                "{}: {} frame(s) from frame {} (line {}) filled by interpolation",
-                g.coordinate, g.frames, g.first_frame, g.first_line
+                "{}: {} frame(s) from frame {} ({}) filled by interpolation",
+                g.coordinate, g.frames, g.first_frame, g.first_location
             )
         })
-        .collect::<Vec<_>>();
+        .collect();
     let input_warnings = if filled_gaps.is_empty() {
         vec![]
     } else {
@@ -190,7 +184,19 @@ pub fn context(
         synthetic,
         filled_gaps,
         input_warnings,
+        input_notes: loaded.notes.clone(),
     }
+}
+
+fn write_file(
+    path: &Path,
+    write: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> Result<(), Failure> {
+    let file = File::create(path).map_err(|e| io_failure(path, "create", e))?;
+    let mut w = BufWriter::with_capacity(1 << 20, file);
+    write(&mut w)
+        .and_then(|_| w.flush())
+        .map_err(|e| io_failure(path, "write", e))
 }
 
 /// Writes timeseries.csv and summary.json into `dir`.
@@ -200,18 +206,31 @@ pub fn write_outputs(
     ctx: &SummaryContext,
 ) -> Result<serde_json::Value, Failure> {
     std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, "create the output folder", e))?;
-    let ts = dir.join("timeseries.csv");
-    let file = File::create(&ts).map_err(|e| io_failure(&ts, "create", e))?;
-    let mut w = BufWriter::with_capacity(1 << 20, file);
-    write_timeseries(&mut w, a)
-        .and_then(|_| w.flush())
-        .map_err(|e| io_failure(&ts, "write", e))?;
+    write_file(&dir.join("timeseries.csv"), |w| write_timeseries(w, a))?;
     let s = summary(a, ctx);
     let sj = dir.join("summary.json");
     let text = serde_json::to_string_pretty(&s)
         .map_err(|e| Failure(format!("{}: cannot encode the summary: {e}", sj.display())))?;
     std::fs::write(&sj, text + "\n").map_err(|e| io_failure(&sj, "write", e))?;
     Ok(s)
+}
+
+/// Writes the OpenSim files that were asked for.
+fn write_opensim(dir: &Path, a: &Analysis, sto: bool, trc: bool) -> Result<(), Failure> {
+    if sto {
+        write_file(&dir.join("angles.sto"), |w| {
+            w.write_all(handstand_io::opensim::angles_sto(a).as_bytes())
+        })?;
+        write_file(&dir.join("loads.sto"), |w| {
+            w.write_all(handstand_io::opensim::loads_sto(a).as_bytes())
+        })?;
+    }
+    if trc {
+        write_file(&dir.join("markers.trc"), |w| {
+            w.write_all(handstand_io::opensim::markers_trc(a).as_bytes())
+        })?;
+    }
+    Ok(())
 }
 
 /// Whether a trial file says it is synthetic (the project's generated examples do, in a
@@ -226,24 +245,172 @@ pub fn declares_synthetic(path: &Path) -> bool {
         .unwrap_or(false)
 }
 
-pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
-    let subject = read_subject(&args.subject)?;
-    let loaded = read_trial(&args.trial, &args.input.read_options())?;
+/// The trials named on the command line: files as given; a folder of trial files (.csv,
+/// .trc, .c3d) expands to them, in name order; any other folder is one OpenPose recording.
+fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut files: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| io_failure(p, "read the folder", e))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| {
+                    f.extension().is_some_and(|x| {
+                        ["csv", "trc", "c3d"]
+                            .iter()
+                            .any(|k| x.eq_ignore_ascii_case(k))
+                    })
+                })
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                out.push(p.clone());
+            } else {
+                out.extend(files);
+            }
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// The subject of a trial: a same-named TOML beside it when analysing several, else --subject.
+fn subject_for(trial: &Path, args: &AnalyzeArgs, batch: bool) -> Result<LoadedSubject, Failure> {
+    let beside = trial.with_extension("toml");
+    match (&args.subject, batch && beside.is_file()) {
+        (_, true) => Ok(read_subject(&beside)?),
+        (Some(s), false) => Ok(read_subject(s)?),
+        (None, false) => Err(Failure(format!(
+            "{}: give --subject (or, with several trials, a {} beside it)",
+            trial.display(),
+            beside.display()
+        ))),
+    }
+}
+
+/// Reads and analyses one trial and writes its outputs into `dir`.
+fn analyze_one(
+    trial: &Path,
+    args: &AnalyzeArgs,
+    dir: &Path,
+    batch: bool,
+) -> Result<(Analysis, serde_json::Value), Failure> {
+    let subject = subject_for(trial, args, batch)?;
+    let loaded = load_trial(
+        trial,
+        &args.input.formats,
+        args.input.max_gap,
+        &subject.subject,
+    )?;
     let a = analyze(
         &loaded.trial,
         &subject.subject,
         &args.input.analysis_options(),
     )
-    .map_err(|e| placed(&args.trial, &loaded, e))?;
-    let ctx = context(
-        &args.trial,
-        &loaded,
-        &subject,
-        declares_synthetic(&args.trial),
-    );
-    let s = write_outputs(&args.out, &a, &ctx)?;
-    if !args.quiet {
-        print_summary(&a, &s, &args.out);
+    .map_err(|e| placed(trial, &loaded, e))?;
+    let s = write_outputs(
+        dir,
+        &a,
+        &context(trial, &loaded, &subject, declares_synthetic(trial)),
+    )?;
+    write_opensim(dir, &a, args.sto, args.trc)?;
+    Ok((a, s))
+}
+
+/// A folder name for each trial: its file stem, made unique.
+fn folder_names(trials: &[PathBuf]) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for t in trials {
+        let stem: String = t
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "trial".into())
+            .chars()
+            .map(|c| {
+                if c.is_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        let mut name = stem.clone();
+        let mut k = 2;
+        while names.contains(&name) {
+            name = format!("{stem}_{k}");
+            k += 1;
+        }
+        names.push(name);
     }
-    Ok(())
+    names
+}
+
+pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
+    let trials = expand(&args.trials)?;
+    if trials.len() == 1 {
+        let (a, s) = analyze_one(&trials[0], args, &args.out, false)?;
+        if !args.quiet {
+            print_summary(&a, &s, &args.out);
+        }
+        return Ok(());
+    }
+    use indicatif::{ParallelProgressIterator, ProgressBar, ProgressStyle};
+    use rayon::prelude::*;
+    let names = folder_names(&trials);
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(trials.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} trials {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let results: Vec<Result<serde_json::Value, Failure>> = trials
+        .par_iter()
+        .zip(names.par_iter())
+        .progress_with(bar.clone())
+        .map(|(t, n)| analyze_one(t, args, &args.out.join(n), true).map(|(_, s)| s))
+        .collect();
+    bar.finish_and_clear();
+    let table = handstand_io::output::trials_table(
+        &trials
+            .iter()
+            .zip(&names)
+            .zip(&results)
+            .map(|((t, n), r)| {
+                (
+                    t.display().to_string(),
+                    n.clone(),
+                    r.as_ref().ok().cloned(),
+                    r.as_ref().err().map(|e| e.to_string()),
+                )
+            })
+            .collect::<Vec<_>>(),
+    );
+    let path = args.out.join("trials.csv");
+    std::fs::write(&path, table).map_err(|e| io_failure(&path, "write", e))?;
+    let failed: Vec<&Failure> = results.iter().filter_map(|r| r.as_ref().err()).collect();
+    if !args.quiet {
+        println!(
+            "analysed {} of {} trials; wrote {} and one folder per trial",
+            trials.len() - failed.len(),
+            trials.len(),
+            path.display()
+        );
+    }
+    for f in &failed {
+        eprintln!("error: {f}");
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure(format!(
+            "{} of {} trials failed (see above and {})",
+            failed.len(),
+            trials.len(),
+            path.display()
+        )))
+    }
 }

@@ -4,6 +4,7 @@ mod analyze_cmd;
 mod embedded;
 mod example_presses;
 mod failure;
+mod input;
 mod make_examples_cmd;
 mod simulate_cmd;
 mod study_cmd;

@@ -9,7 +9,6 @@ use handstand::synthesis::{plan_like, simulate, PressPlan};
 use handstand_io::output::{summary, SummaryContext};
 use handstand_io::plan_toml::read_plan;
 use handstand_io::subject_toml::read_subject;
-use handstand_io::trial_csv::read_trial;
 use handstand_io::InputError;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -198,7 +197,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
             (plan, lengths, plan_path.clone(), None)
         }
         (None, Some(trial_path)) => {
-            let loaded = read_trial(trial_path, &args.input.read_options())?;
+            let loaded = crate::input::load_trial(
+                trial_path,
+                &args.input.formats,
+                args.input.max_gap,
+                &subject.subject,
+            )?;
             let film = handstand::analysis::analyze(
                 &loaded.trial,
                 &subject.subject,

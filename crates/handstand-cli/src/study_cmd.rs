@@ -8,7 +8,7 @@ use crate::simulate_cmd::write_simulation;
 use clap::Args;
 use handstand::study::study_press;
 use handstand_io::subject_toml::{parse_subject, read_subject};
-use handstand_io::trial_csv::{parse_trial, read_trial, LoadedTrial};
+use handstand_io::trial_csv::{parse_trial, LoadedTrial, ReadOptions, Units};
 use handstand_report::html::RunInfo;
 use handstand_report::StudiedPress;
 use rayon::prelude::*;
@@ -21,7 +21,8 @@ pub struct StudyArgs {
     #[arg(long, short, default_value = "handstand-study")]
     pub out: PathBuf,
 
-    /// A press of your own as TRIAL.csv,SUBJECT.toml (repeat for several). Without any, the
+    /// A press of your own as TRIAL,SUBJECT.toml, the trial in any format analyze reads
+    /// (repeat for several). Without any, the
     /// five SYNTHETIC example presses built into the program are studied.
     #[arg(long, value_name = "TRIAL.csv,SUBJECT.toml")]
     pub press: Vec<String>,
@@ -58,7 +59,12 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
             .iter()
             .map(|p| {
                 let file = PathBuf::from(format!("examples/{}.csv (built in)", p.id));
-                let loaded = parse_trial(&file, p.trial_csv, &args.input.read_options())?;
+                let opts = ReadOptions {
+                    units: Units::Metres,
+                    fps: None,
+                    max_gap_frames: args.input.max_gap,
+                };
+                let loaded = parse_trial(&file, p.trial_csv, &opts)?;
                 let subject = parse_subject(
                     Path::new(&format!("examples/{}.toml (built in)", p.id)),
                     p.subject_toml,
@@ -98,8 +104,13 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
         while out.iter().any(|s| s.id == id) {
             id.push('_');
         }
-        let loaded = read_trial(&file, &args.input.read_options())?;
         let subject = read_subject(Path::new(subject))?;
+        let loaded = crate::input::load_trial(
+            &file,
+            &args.input.formats,
+            args.input.max_gap,
+            &subject.subject,
+        )?;
         let synthetic = crate::analyze_cmd::declares_synthetic(&file);
         let label = subject.name.clone().unwrap_or_else(|| stem.clone());
         out.push(Source {

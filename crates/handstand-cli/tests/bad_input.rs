@@ -145,7 +145,7 @@ fn zero_length_segment() {
     );
     let e = fails("zero_len", &trial_text(&r), SUBJECT, &[]);
     assert!(
-        e.contains("trial.csv:14:") && e.contains("legs have zero length"),
+        e.contains("trial.csv:14:") && e.contains("legs link has zero length"),
         "{e}"
     );
 }

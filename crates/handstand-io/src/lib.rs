@@ -3,6 +3,7 @@
 
 pub mod error;
 pub mod formats;
+pub mod opensim;
 pub mod output;
 pub mod plan_toml;
 pub mod subject_toml;

@@ -179,11 +179,104 @@ pub struct SummaryContext {
     pub filled_gaps: Vec<String>,
     /// Warnings from reading the input, before the analysis's own.
     pub input_warnings: Vec<String>,
+    /// What the reader noticed or decided (format quirks, markers, plane, scale).
+    pub input_notes: Vec<String>,
+}
+
+/// Columns of `trials.csv`: (header, path into summary.json).
+const TRIAL_COLUMNS: [(&str, &str); 24] = [
+    ("frames", "frames"),
+    ("sample_rate_hz", "sample_rate_hz"),
+    ("body_mass_kg", "body_mass_kg"),
+    ("total_time_s", "table2.total_time_s"),
+    ("pct_ip_to_ghjf", "table2.pct_ip_to_ghjf"),
+    ("pct_ghjf_to_fp", "table2.pct_ghjf_to_fp"),
+    ("ip_wrist_angle_deg", "table1.ip.wrist_angle_deg"),
+    ("ip_shoulder_angle_deg", "table1.ip.shoulder_angle_deg"),
+    ("ip_hip_angle_deg", "table1.ip.hip_angle_deg"),
+    ("ip_cm_angle_deg", "table1.ip.cm_angle_deg"),
+    ("ghjf_wrist_angle_deg", "table1.ghjf.wrist_angle_deg"),
+    ("ghjf_shoulder_angle_deg", "table1.ghjf.shoulder_angle_deg"),
+    ("ghjf_hip_angle_deg", "table1.ghjf.hip_angle_deg"),
+    ("ghjf_cm_angle_deg", "table1.ghjf.cm_angle_deg"),
+    ("fp_wrist_angle_deg", "table1.fp.wrist_angle_deg"),
+    ("fp_shoulder_angle_deg", "table1.fp.shoulder_angle_deg"),
+    ("fp_hip_angle_deg", "table1.fp.hip_angle_deg"),
+    ("fp_cm_angle_deg", "table1.fp.cm_angle_deg"),
+    ("planche_torque_Nm", "planche_torque_Nm"),
+    ("peak_shoulder_pct_planche", "peak_shoulder_pct_planche"),
+    ("peak_shoulder_torque_Nm", "peak_shoulder_torque_Nm"),
+    (
+        "peak_shoulder_at_shoulder_angle_deg",
+        "peak_shoulder_at_shoulder_angle_deg",
+    ),
+    ("shoulder_impulse_Nms", "shoulder_impulse_Nms"),
+    ("max_cm_horizontal_m", "max_cm_horizontal_m"),
+];
+
+fn csv_cell(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// `trials.csv`: one row per trial (input, folder, summary or error), the Table 1 and 2
+/// values and the peaks of each.
+pub fn trials_table(rows: &[(String, String, Option<Value>, Option<String>)]) -> String {
+    let mut out = String::from("trial,folder,synthetic,mirrored");
+    for (h, _) in TRIAL_COLUMNS {
+        out.push(',');
+        out.push_str(h);
+    }
+    out.push_str(",warnings,error\n");
+    for (trial, folder, summary, error) in rows {
+        out.push_str(&format!("{},{}", csv_cell(trial), csv_cell(folder)));
+        let s = summary.as_ref().unwrap_or(&Value::Null);
+        out.push_str(&format!(
+            ",{},{}",
+            s["synthetic"]
+                .as_bool()
+                .map_or(String::new(), |b| b.to_string()),
+            s["mirrored"]
+                .as_bool()
+                .map_or(String::new(), |b| b.to_string())
+        ));
+        for (_, path) in TRIAL_COLUMNS {
+            let v = path.split('.').fold(s, |v, k| &v[k]);
+            out.push(',');
+            if !v.is_null() {
+                out.push_str(&v.to_string());
+            }
+        }
+        let warnings = s["warnings"]
+            .as_array()
+            .map_or(String::new(), |w| w.len().to_string());
+        out.push_str(&format!(
+            ",{warnings},{}\n",
+            csv_cell(error.as_deref().unwrap_or(""))
+        ));
+    }
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn trials_table_has_one_row_per_trial() {
+        let s = json!({"synthetic": true, "mirrored": false, "frames": 10, "table2": {"total_time_s": 5.5}, "warnings": ["a"]});
+        let t = trials_table(&[
+            ("a.csv".into(), "a".into(), Some(s), None),
+            ("b, c.csv".into(), "b".into(), None, Some("bad".into())),
+        ]);
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(lines.len(), 3);
+        assert!(lines[1].starts_with("a.csv,a,true,false,10,,,5.5,"));
+        assert!(lines[2].starts_with("\"b, c.csv\",b,,,") && lines[2].ends_with(",bad"));
+    }
 
     #[test]
     fn fixed_point_numbers_read_back_to_a_millionth() {
@@ -311,6 +404,7 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Value {
             "mean_cm_x_ghjf_to_fp_m": mean_cm_x(a.phases.ghjf, a.phases.fp + 1),
             "max_wrist_correction_deg": deg(max_correction),
         },
+        "input_notes": ctx.input_notes,
         "filled_gaps": ctx.filled_gaps,
         "warnings": warnings,
     })

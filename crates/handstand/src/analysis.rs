@@ -161,7 +161,7 @@ impl fmt::Display for AnalysisError {
                 };
                 write!(
                     f,
-                    "the {} have zero length at frame {frame}: {ends} coincide",
+                    "the {} link has zero length at frame {frame}: {ends} coincide",
                     link.key()
                 )
             }

@@ -390,6 +390,9 @@ mod tests {
     }
 }
 
+/// Coordinates this large (in any unit) are codes for a lost marker, not positions.
+pub const SENTINEL_ABS: f64 = 1e8;
+
 /// The metres per unit of a C3D unit string.
 fn unit_scale(units: &str) -> Option<f64> {
     match units.trim().to_ascii_lowercase().as_str() {
@@ -478,18 +481,25 @@ pub fn to_markers(
     if c.units.is_none() {
         notes.push("POINT:UNITS is missing; the unit given with --units was used".into());
     }
+    // Some writers (SIMI) mark a lost point by coordinates of -1e9 rather than by its
+    // residual: no real position is that far out, so such samples are missing either way.
+    let sentinel = |xyz: &[f64; 3]| xyz.iter().any(|v| v.abs() >= SENTINEL_ABS);
+    let lost = c
+        .coords
+        .iter()
+        .flatten()
+        .filter(|xyz| sentinel(xyz))
+        .count();
+    if lost > 0 {
+        notes.push(format!("{lost} point sample(s) carry coordinates of magnitude 1e8 or more (a lost-marker code) and are treated as missing"));
+    }
+    let keep = |f: &[[f64; 3]], v: &[bool], p: usize| (v[p] || trust_invalid) && !sentinel(&f[p]);
     let pts: Vec<Vec<[f64; 3]>> = (0..points)
         .map(|p| {
             c.coords
                 .iter()
                 .zip(&c.valid)
-                .map(|(f, v)| {
-                    if v[p] || trust_invalid {
-                        f[p]
-                    } else {
-                        [f64::NAN; 3]
-                    }
-                })
+                .map(|(f, v)| if keep(f, v, p) { f[p] } else { [f64::NAN; 3] })
                 .collect()
         })
         .collect();

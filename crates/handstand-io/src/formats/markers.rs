@@ -321,7 +321,7 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
         .collect();
     let markers = chosen.map(|ms| {
         ms.iter()
-            .map(|&m| set.names[m][0].clone())
+            .map(|&m| set.names[m].join(" / "))
             .collect::<Vec<_>>()
             .join(" + ")
     });
