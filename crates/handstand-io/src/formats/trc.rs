@@ -120,6 +120,9 @@ pub fn parse(
             notes.push(format!("{} is a Sports2D pixel file: Units={header_units} ignored, coordinates read as pixels with y down", file.display()));
             (None, true)
         }
+        None if header_units.is_empty() => {
+            return fail(3, "the header gives no Units: give --units m, cm, mm or px")
+        }
         None => (
             units_scale(header_units).map_err(|m| TrcError {
                 line: 3,
@@ -293,6 +296,10 @@ mod tests {
             .unwrap_err()
             .message
             .contains("header names 2 markers"));
+        assert!(parse(Path::new(PATH), &sample("", true, ""), None)
+            .unwrap_err()
+            .message
+            .contains("no Units"));
         let wrong = sample("furlongs", true, "");
         assert_eq!(parse(Path::new(PATH), &wrong, None).unwrap_err().line, 3);
         let big = sample("m", true, "").replace("1\t2\t3\t4", "900\t2\t3\t4");

@@ -1,0 +1,501 @@
+//! `handstand analyze` on the files people have: C3D (a real giant swing), TRC (OpenSim and
+//! Sports2D), OpenPose, MediaPipe and Kinovea. The non-C3D files are written here from a
+//! shipped example press following each format's documentation, so every reader must give
+//! the same analysis as the CSV.
+
+mod common;
+use common::*;
+use std::path::{Path, PathBuf};
+
+fn giant() -> PathBuf {
+    repo().join("../shared/data/c3d/sample_16/giant.c3d")
+}
+
+/// The example press: time and the four joints, metres.
+fn press() -> (Vec<f64>, Vec<[(f64, f64); 4]>) {
+    let (_, rows) = csv(&example("subject2.csv"));
+    let v: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| r.iter().map(|c| c.parse().unwrap()).collect())
+        .collect();
+    (
+        v.iter().map(|r| r[0]).collect(),
+        v.iter()
+            .map(|r| [(r[1], r[2]), (r[3], r[4]), (r[5], r[6]), (r[7], r[8])])
+            .collect(),
+    )
+}
+
+fn summary_of(args: &[&str], name: &str) -> serde_json::Value {
+    let out = scratch(name);
+    let subject = example("subject2.toml");
+    let mut a = vec!["analyze"];
+    a.extend_from_slice(args);
+    a.extend(["--subject", s(&subject), "--out", s(&out), "-q"]);
+    ok(&a);
+    json(&out.join("summary.json"))
+}
+
+fn reference() -> serde_json::Value {
+    summary_of(&[s(&example("subject2.csv"))], "formats_reference")
+}
+
+/// The same press from another reader agrees with the CSV: phases to a frame, peak torque
+/// and table values to the precision the format carries.
+fn agrees(got: &serde_json::Value, tolerance_pct: f64) {
+    let want = reference();
+    assert_eq!(got["phases"], want["phases"], "phases");
+    let (a, b) = (
+        got["peak_shoulder_pct_planche"].as_f64().unwrap(),
+        want["peak_shoulder_pct_planche"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() <= tolerance_pct, "peak {a} vs {b}");
+    for e in ["ip", "ghjf", "fp"] {
+        let (a, b) = (
+            got["table1"][e]["hip_angle_deg"].as_f64().unwrap(),
+            want["table1"][e]["hip_angle_deg"].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 0.1, "{e} hip {a} vs {b}");
+    }
+}
+
+const NAMES: [&str; 4] = ["RWrist", "RShoulder", "RHip", "RAnkle"];
+
+#[test]
+fn opensim_trc_in_millimetres_in_3d() {
+    let (t, p) = press();
+    let dir = scratch("fmt_trc");
+    // OpenSim convention: X forward, Y up, Z lateral; millimetres; a lateral offset in Z.
+    let mut text = format!("PathFileType\t4\t(X/Y/Z)\tpress.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n32\t32\t{n}\t4\tmm\t32\t1\t{n}\nFrame#\tTime\t", n = t.len());
+    text.push_str(&NAMES.iter().map(|n| format!("{n}\t\t")).collect::<String>());
+    text.push_str("\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\tX4\tY4\tZ4\n\n");
+    for (k, (tk, j)) in t.iter().zip(&p).enumerate() {
+        text.push_str(&format!("{}\t{tk}", k + 1));
+        for (x, y) in j {
+            text.push_str(&format!(
+                "\t{}\t{}\t{}",
+                x * 1000.0,
+                y * 1000.0,
+                150.0 + 0.5 * (k % 3) as f64
+            ));
+        }
+        text.push('\n');
+    }
+    let f = dir.join("press.trc");
+    std::fs::write(&f, text).unwrap();
+    let got = summary_of(&[s(&f)], "fmt_trc_out");
+    agrees(&got, 0.01);
+    assert!(
+        got["input_notes"]
+            .to_string()
+            .contains("plane chosen automatically: x-y"),
+        "{}",
+        got["input_notes"]
+    );
+}
+
+/// Pixel coordinates: 500 px per metre, origin at (900, 1000) px, y down.
+fn to_px((x, y): (f64, f64)) -> (f64, f64) {
+    (900.0 + 500.0 * x, 1000.0 - 500.0 * y)
+}
+
+#[test]
+fn sports2d_pixel_trc() {
+    let (t, p) = press();
+    let dir = scratch("fmt_sports2d");
+    // Sports2D: Units=m in a pixel file, OrigDataStartFrame=0, no blank line, trailing tabs.
+    let mut text = format!("PathFileType\t4\t(X/Y/Z)\tclip_px.trc\t\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\t\n32\t32\t{n}\t4\tm\t32\t0\t{n}\t\nFrame#\tTime\t", n = t.len());
+    text.push_str(
+        &NAMES
+            .iter()
+            .map(|n| format!("{n}\t\t\t"))
+            .collect::<String>(),
+    );
+    text.push_str("\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\tX3\tY3\tZ3\tX4\tY4\tZ4\t\n");
+    for (k, (tk, j)) in t.iter().zip(&p).enumerate() {
+        text.push_str(&format!("{k}\t{tk}"));
+        for q in j {
+            let (x, y) = to_px(*q);
+            text.push_str(&format!("\t{x}\t{y}\t0"));
+        }
+        text.push_str("\t\n");
+    }
+    let f = dir.join("clip_px.trc");
+    std::fs::write(&f, &text).unwrap();
+    agrees(
+        &summary_of(&[s(&f), "--scale", "0.002"], "fmt_sports2d_out"),
+        0.01,
+    );
+    // Without a calibration, pixels are refused, not misread as metres.
+    let o = handstand(&[
+        "analyze",
+        s(&f),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir.join("x")),
+    ]);
+    assert!(text_of(&o).contains("calibration"), "{}", text_of(&o));
+    // The same file under another name says Units=m but spans hundreds of "metres".
+    let g = dir.join("clip.trc");
+    std::fs::write(&g, &text).unwrap();
+    let o = handstand(&[
+        "analyze",
+        s(&g),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir.join("y")),
+    ]);
+    assert!(
+        text_of(&o).contains("looks like a pixel file"),
+        "{}",
+        text_of(&o)
+    );
+}
+
+fn text_of(o: &std::process::Output) -> String {
+    let (a, b) = text(o);
+    a + &b
+}
+
+#[test]
+fn openpose_folder() {
+    let (_, p) = press();
+    let dir = scratch("fmt_openpose");
+    let idx = [4, 2, 9, 11]; // BODY_25: RWrist, RShoulder, RHip, RAnkle
+    for (k, j) in p.iter().enumerate() {
+        let mut kp = vec![0.0; 75];
+        for (q, &i) in j.iter().zip(&idx) {
+            let (x, y) = to_px(*q);
+            kp[3 * i] = x;
+            kp[3 * i + 1] = y;
+            kp[3 * i + 2] = 0.9;
+        }
+        let body: Vec<String> = kp.iter().map(|v| v.to_string()).collect();
+        std::fs::write(dir.join(format!("press_{k:012}_keypoints.json")), format!("{{\"version\":1.3,\"people\":[{{\"person_id\":[-1],\"pose_keypoints_2d\":[{}]}}]}}", body.join(","))).unwrap();
+    }
+    agrees(
+        &summary_of(
+            &[s(&dir), "--fps", "32", "--scale", "0.002"],
+            "fmt_openpose_out",
+        ),
+        0.01,
+    );
+}
+
+#[test]
+fn mediapipe_csv_normalized() {
+    let (t, p) = press();
+    let dir = scratch("fmt_mediapipe");
+    let (w, h) = (1920.0, 1080.0);
+    let idx = [16, 12, 24, 28]; // right wrist, shoulder, hip, ankle
+    let mut text = String::from("timestamp_ms");
+    for k in idx {
+        let n = ["right_wrist", "right_shoulder", "right_hip", "right_ankle"]
+            [idx.iter().position(|&i| i == k).unwrap()];
+        text.push_str(&format!(",{n}_x,{n}_y,{n}_z,{n}_visibility"));
+    }
+    for (tk, j) in t.iter().zip(&p) {
+        text.push_str(&format!("\n{}", tk * 1000.0));
+        for q in j {
+            let (x, y) = to_px(*q);
+            text.push_str(&format!(",{},{},0,0.98", x / w, y / h));
+        }
+    }
+    let f = dir.join("landmarks.csv");
+    std::fs::write(&f, text).unwrap();
+    agrees(
+        &summary_of(
+            &[s(&f), "--image-size", "1920x1080", "--scale", "0.002"],
+            "fmt_mediapipe_out",
+        ),
+        0.01,
+    );
+    let o = handstand(&[
+        "analyze",
+        s(&f),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir.join("x")),
+    ]);
+    assert!(text_of(&o).contains("--image-size"), "{}", text_of(&o));
+}
+
+#[test]
+fn kinovea_export_with_decimal_commas() {
+    let (t, p) = press();
+    let dir = scratch("fmt_kinovea");
+    let mut text = String::from("\"Time (ms)\"");
+    for n in NAMES {
+        text.push_str(&format!(";\"{n}/0/X\";\"{n}/0/Y\""));
+    }
+    for (tk, j) in t.iter().zip(&p) {
+        text.push_str(&format!(
+            "\n\"{}\"",
+            (tk * 1000.0).to_string().replace('.', ",")
+        ));
+        for (x, y) in j {
+            text.push_str(&format!(
+                ";\"{}\";\"{}\"",
+                (x * 100.0).to_string().replace('.', ","),
+                (y * 100.0).to_string().replace('.', ",")
+            ));
+        }
+    }
+    let f = dir.join("kinovea.csv");
+    std::fs::write(&f, text).unwrap();
+    agrees(
+        &summary_of(&[s(&f), "--units", "cm"], "fmt_kinovea_out"),
+        0.01,
+    );
+}
+
+#[test]
+fn unknown_marker_names_and_broken_files() {
+    let dir = scratch("fmt_broken");
+    let o = handstand(&[
+        "analyze",
+        s(&giant()),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir),
+        "--trust-invalid",
+        "--units",
+        "m",
+        "--markers",
+        "wrist=Nope",
+    ]);
+    let t = text_of(&o);
+    assert!(
+        o.status.code() == Some(1)
+            && t.contains("no marker matches 'Nope' for the wrist")
+            && t.contains("Schulter li"),
+        "{t}"
+    );
+    let bytes = std::fs::read(giant()).unwrap();
+    let cut = dir.join("cut.c3d");
+    std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+    let t = text_of(&handstand(&[
+        "analyze",
+        s(&cut),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir),
+    ]));
+    assert!(
+        t.contains("cut.c3d: byte offset") && t.contains("truncated"),
+        "{t}"
+    );
+    let bad = dir.join("bad.trc");
+    std::fs::write(&bad, "PathFileType\t4\nDataRate\tUnits\n30\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\tx\n").unwrap();
+    let t = text_of(&handstand(&[
+        "analyze",
+        s(&bad),
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir),
+    ]));
+    assert!(
+        t.contains("bad.trc:6: value 5 ('x') is not a number"),
+        "{t}"
+    );
+    let k = dir.join("k.csv");
+    std::fs::write(&k, "\"Time\";\"A/0/X\";\"A/0/Y\"\n0;1;2;3;4\n").unwrap();
+    let t = text_of(&handstand(&[
+        "analyze",
+        s(&k),
+        "--format",
+        "kinovea",
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir),
+    ]));
+    assert!(
+        t.contains("k.csv:2:") && t.contains("wrong separator"),
+        "{t}"
+    );
+    let j = dir.join("m.json");
+    std::fs::write(&j, "[{\"landmarks\": [1, 2]}]").unwrap();
+    let t = text_of(&handstand(&[
+        "analyze",
+        s(&j),
+        "--image-size",
+        "640x480",
+        "-s",
+        s(&example("subject2.toml")),
+        "-o",
+        s(&dir),
+    ]));
+    assert!(
+        t.contains("m.json: frame 0: 2 landmarks, MediaPipe Pose has 33"),
+        "{t}"
+    );
+}
+
+/// Body weights of the bar force at each frame, and the CM height.
+fn bar_force(out: &Path) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (h, rows) = csv(&out.join("timeseries.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let (t, fx, fy, y) = (
+        col("time_s"),
+        col("F_wrist_x_N"),
+        col("F_wrist_y_N"),
+        col("cm_y_m"),
+    );
+    let weight = 70.0 * 9.81;
+    let v = |r: &Vec<String>, c: usize| r[c].parse::<f64>().unwrap();
+    (
+        rows.iter().map(|r| v(r, t)).collect(),
+        rows.iter()
+            .map(|r| v(r, fx).hypot(v(r, fy)) / weight)
+            .collect(),
+        rows.iter().map(|r| v(r, y)).collect(),
+    )
+}
+
+#[test]
+fn real_giant_swing_end_to_end() {
+    let out = scratch("giant_swing");
+    let subj = out.join("gymnast.toml");
+    std::fs::write(
+        &subj,
+        "name = \"giant swing gymnast (70 kg assumed)\"\nmass_kg = 70\n",
+    )
+    .unwrap();
+    // Without --trust-invalid the SIMI file has no valid point; without --units no unit.
+    let t = text_of(&handstand(&[
+        "analyze",
+        s(&giant()),
+        "-s",
+        s(&subj),
+        "-o",
+        s(&out),
+        "--units",
+        "m",
+    ]));
+    assert!(t.contains("--trust-invalid"), "{t}");
+    ok(&[
+        "analyze",
+        s(&giant()),
+        "-s",
+        s(&subj),
+        "-o",
+        s(&out),
+        "--trust-invalid",
+        "--side",
+        "left",
+        "--units",
+        "m",
+        "--cutoff",
+        "6",
+        "-q",
+    ]);
+    let sm = json(&out.join("summary.json"));
+    assert!(
+        sm["input_notes"].to_string().contains("x-z"),
+        "the swing is in the x-z plane"
+    );
+    let (t, f, y) = bar_force(&out);
+    // Bottoms of the swing: lowest CM, below the bar, one per revolution.
+    let bottoms: Vec<usize> = (1..y.len() - 1)
+        .filter(|&k| y[k] < y[k - 1] && y[k] <= y[k + 1] && y[k] < -0.6)
+        .collect();
+    assert_eq!(bottoms.len(), 3, "three revolutions: {bottoms:?}");
+    for &b in &bottoms {
+        let window: Vec<usize> = (0..t.len())
+            .filter(|&k| (t[k] - t[b]).abs() <= 0.5)
+            .collect();
+        let peak = *window
+            .iter()
+            .max_by(|&&a, &&c| f[a].total_cmp(&f[c]))
+            .unwrap();
+        // A rigid body swinging down from a handstand reaches 5 body weights at the bottom;
+        // a real giant swing somewhat less. The peak comes at or just after the bottom.
+        assert!(
+            f[peak] > 3.0 && f[peak] < 5.0,
+            "bottom at {} s: peak {} BW",
+            t[b],
+            f[peak]
+        );
+        assert!(
+            (t[peak] - t[b]).abs() <= 0.3,
+            "peak at {} s, bottom at {} s",
+            t[peak],
+            t[b]
+        );
+    }
+    let max = f.iter().cloned().fold(0.0, f64::max);
+    assert!(
+        bottoms.iter().any(|&b| (f[b] - max).abs() < 1.0),
+        "the largest force is near a bottom"
+    );
+}
+
+#[test]
+fn many_trials_at_once_with_a_table() {
+    let out = scratch("batch");
+    ok(&[
+        "analyze",
+        s(&repo().join("examples")),
+        "--out",
+        s(&out),
+        "-q",
+    ]);
+    let (h, rows) = csv(&out.join("trials.csv"));
+    assert_eq!(rows.len(), 5);
+    assert!(
+        h.contains(&"peak_shoulder_pct_planche".to_string())
+            && h.contains(&"ghjf_hip_angle_deg".to_string())
+    );
+    for (n, r) in rows.iter().enumerate() {
+        assert_eq!(r[1], format!("subject{}", n + 1));
+        let s = json(&out.join(&r[1]).join("summary.json"));
+        let c = h.iter().position(|x| x == "total_time_s").unwrap();
+        assert_eq!(
+            r[c].parse::<f64>().unwrap(),
+            s["table2"]["total_time_s"].as_f64().unwrap()
+        );
+        assert_eq!(
+            s["subject"].as_str().unwrap(),
+            format!("subject{} (synthetic)", n + 1),
+            "each trial's own subject file"
+        );
+    }
+}
+
+#[test]
+fn opensim_outputs_are_written() {
+    let out = scratch("opensim_files");
+    ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&out),
+        "--sto",
+        "--trc",
+        "-q",
+    ]);
+    let angles = std::fs::read_to_string(out.join("angles.sto")).unwrap();
+    assert!(
+        angles.contains("inDegrees=yes")
+            && angles.contains("endheader\ntime\twrist_angle\tshoulder_angle")
+    );
+    let loads = std::fs::read_to_string(out.join("loads.sto")).unwrap();
+    assert!(loads.contains("shoulder_flexion_moment") && loads.contains("hip_ty_force"));
+    let trc = std::fs::read_to_string(out.join("markers.trc")).unwrap();
+    assert!(trc.starts_with("PathFileType\t4\t(X/Y/Z)"));
+    // The TRC reads back through our own reader to the filtered coordinates.
+    let back = handstand_io::formats::trc::parse(&out.join("markers.trc"), &trc, None).unwrap();
+    let (_, rows) = csv(&out.join("timeseries.csv"));
+    // timeseries.csv carries 6 decimals (1 µm), the TRC full precision.
+    let x: f64 = rows[10][3].parse().unwrap();
+    assert!((back.points[1][10][0] - x).abs() <= 0.5e-6 + 1e-12);
+}
