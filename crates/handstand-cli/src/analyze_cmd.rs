@@ -319,7 +319,7 @@ fn analyze_one(
 }
 
 /// A folder name for each trial: its file stem, made unique.
-fn folder_names(trials: &[PathBuf]) -> Vec<String> {
+pub fn folder_names(trials: &[PathBuf]) -> Vec<String> {
     let mut names: Vec<String> = Vec::new();
     for t in trials {
         let stem: String = t

@@ -81,30 +81,18 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
             })
             .collect();
     }
-    let mut out: Vec<Source> = Vec::new();
+    let mut specs = Vec::new();
     for spec in &args.press {
         let (trial, subject) = spec
             .split_once(',')
-            .ok_or_else(|| Failure(format!("--press '{spec}': give TRIAL.csv,SUBJECT.toml")))?;
-        let file = PathBuf::from(trial);
-        let stem = file
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_else(|| "press".into());
-        let mut id: String = stem
-            .chars()
-            .map(|c| {
-                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                    c
-                } else {
-                    '_'
-                }
-            })
-            .collect();
-        while out.iter().any(|s| s.id == id) {
-            id.push('_');
-        }
-        let subject = read_subject(Path::new(subject))?;
+            .ok_or_else(|| Failure(format!("--press '{spec}': give TRIAL,SUBJECT.toml")))?;
+        specs.push((PathBuf::from(trial), PathBuf::from(subject)));
+    }
+    let ids =
+        crate::analyze_cmd::folder_names(&specs.iter().map(|s| s.0.clone()).collect::<Vec<_>>());
+    let mut out = Vec::new();
+    for ((file, subject_path), id) in specs.into_iter().zip(ids) {
+        let subject = read_subject(&subject_path)?;
         let loaded = crate::input::load_trial(
             &file,
             &args.input.formats,
@@ -112,7 +100,7 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
             &subject.subject,
         )?;
         let synthetic = crate::analyze_cmd::declares_synthetic(&file);
-        let label = subject.name.clone().unwrap_or_else(|| stem.clone());
+        let label = subject.name.clone().unwrap_or_else(|| id.clone());
         out.push(Source {
             id,
             label,

@@ -67,6 +67,14 @@ pub fn print_summary(a: &Analysis, s: &Value, out: &Path) {
         a.planche_torque_nm,
         peak.shoulder_angle_rad.to_degrees()
     );
+    println!(
+        "  bar force peak {:.0} N = {:.2} body weights at {:.2} s",
+        s["peak_bar_force_N"].as_f64().unwrap_or(f64::NAN),
+        s["peak_bar_force_body_weights"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        s["peak_bar_force_time_s"].as_f64().unwrap_or(f64::NAN)
+    );
     let b = &s["balance"];
     println!(
         "  balance  CM within {:.1} cm of the vertical through the wrist; mean CM x {:+.1} cm before GHJF, {:+.1} cm after",

@@ -62,3 +62,20 @@ impl fmt::Display for InputError {
 }
 
 impl std::error::Error for InputError {}
+
+/// Parses TOML into `T`, turning the parser's complaint into an error at its line.
+pub fn from_toml<T: serde::de::DeserializeOwned>(file: &Path, text: &str) -> Result<T, InputError> {
+    toml::from_str(text).map_err(|e| {
+        let err = InputError::new(file, e.message().to_string());
+        match e.span() {
+            Some(span) => err.at_line(
+                text.as_bytes()[..span.start.min(text.len())]
+                    .iter()
+                    .filter(|&&b| b == b'\n')
+                    .count()
+                    + 1,
+            ),
+            None => err,
+        }
+    })
+}

@@ -261,55 +261,6 @@ pub fn trials_table(rows: &[(String, String, Option<Value>, Option<String>)]) ->
     out
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn trials_table_has_one_row_per_trial() {
-        let s = json!({"synthetic": true, "mirrored": false, "frames": 10, "table2": {"total_time_s": 5.5}, "warnings": ["a"]});
-        let t = trials_table(&[
-            ("a.csv".into(), "a".into(), Some(s), None),
-            ("b, c.csv".into(), "b".into(), None, Some("bad".into())),
-        ]);
-        let lines: Vec<&str> = t.lines().collect();
-        assert_eq!(lines.len(), 3);
-        assert!(lines[1].starts_with("a.csv,a,true,false,10,,,5.5,"));
-        assert!(lines[2].starts_with("\"b, c.csv\",b,,,") && lines[2].ends_with(",bad"));
-    }
-
-    #[test]
-    fn fixed_point_numbers_read_back_to_a_millionth() {
-        let mut buf = ryu::Buffer::new();
-        for (v, s) in [
-            (0.5, "0.5"),
-            (-12.0, "-12"),
-            (std::f64::consts::PI, "3.141593"),
-            (-0.0000004, "0"),
-            (-0.0000006, "-0.000001"),
-            (1e13, "10000000000000.0"),
-            (123456.0000005, "123456.000001"),
-        ] {
-            let mut out = Vec::new();
-            push_fixed(&mut out, v, &mut buf);
-            assert_eq!(String::from_utf8(out).unwrap(), s);
-        }
-        let mut seed = 7u64;
-        for _ in 0..10_000 {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-            let v =
-                ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((seed % 9) as i32);
-            let mut out = Vec::new();
-            push_fixed(&mut out, v, &mut buf);
-            let back: f64 = std::str::from_utf8(&out).unwrap().parse().unwrap();
-            assert!(
-                (back - v).abs() <= 0.5e-6 * (1.0 + 1e-9 * v.abs().max(1.0)),
-                "{v} -> {back}"
-            );
-        }
-    }
-}
-
 fn round(v: f64, digits: i32) -> Value {
     if v.is_finite() {
         let s = 10f64.powi(digits);
@@ -376,6 +327,7 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Value {
         .iter()
         .filter_map(|f| f.balance_theta1_rad.map(|b| (b - f.theta_rad[0]).abs()))
         .fold(0.0, f64::max);
+    let bar = a.peak_bar_force();
     let mut warnings = ctx.input_warnings.clone();
     warnings.extend(a.warnings.iter().cloned());
     json!({
@@ -398,6 +350,9 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Value {
         "peak_shoulder_at_shoulder_angle_deg": deg(peak.shoulder_angle_rad),
         "peak_shoulder_time_s": round(a.frames[peak.frame].time_s, 4),
         "shoulder_impulse_Nms": round(a.shoulder_impulse_nms(), 3),
+        "peak_bar_force_N": round(bar.1, 2),
+        "peak_bar_force_body_weights": round(bar.1 / (a.model.total_mass_kg() * handstand::vec2::G_M_S2), 3),
+        "peak_bar_force_time_s": round(a.frames[bar.0].time_s, 4),
         "max_cm_horizontal_m": round(a.max_cm_horizontal_m(), 4),
         "balance": {
             "mean_cm_x_ip_to_ghjf_m": mean_cm_x(a.phases.ip, a.phases.ghjf),
@@ -408,4 +363,53 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Value {
         "filled_gaps": ctx.filled_gaps,
         "warnings": warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trials_table_has_one_row_per_trial() {
+        let s = json!({"synthetic": true, "mirrored": false, "frames": 10, "table2": {"total_time_s": 5.5}, "warnings": ["a"]});
+        let t = trials_table(&[
+            ("a.csv".into(), "a".into(), Some(s), None),
+            ("b, c.csv".into(), "b".into(), None, Some("bad".into())),
+        ]);
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(lines.len(), 3);
+        assert!(lines[1].starts_with("a.csv,a,true,false,10,,,5.5,"));
+        assert!(lines[2].starts_with("\"b, c.csv\",b,,,") && lines[2].ends_with(",bad"));
+    }
+
+    #[test]
+    fn fixed_point_numbers_read_back_to_a_millionth() {
+        let mut buf = ryu::Buffer::new();
+        for (v, s) in [
+            (0.5, "0.5"),
+            (-12.0, "-12"),
+            (std::f64::consts::PI, "3.141593"),
+            (-0.0000004, "0"),
+            (-0.0000006, "-0.000001"),
+            (1e13, "10000000000000.0"),
+            (123456.0000005, "123456.000001"),
+        ] {
+            let mut out = Vec::new();
+            push_fixed(&mut out, v, &mut buf);
+            assert_eq!(String::from_utf8(out).unwrap(), s);
+        }
+        let mut seed = 7u64;
+        for _ in 0..10_000 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            let v =
+                ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi((seed % 9) as i32);
+            let mut out = Vec::new();
+            push_fixed(&mut out, v, &mut buf);
+            let back: f64 = std::str::from_utf8(&out).unwrap().parse().unwrap();
+            assert!(
+                (back - v).abs() <= 0.5e-6 * (1.0 + 1e-9 * v.abs().max(1.0)),
+                "{v} -> {back}"
+            );
+        }
+    }
 }

@@ -67,13 +67,7 @@ fn key(
 
 /// Parses a plan from the text of `file` (named in errors).
 pub fn parse_plan(file: &Path, text: &str) -> Result<PressPlan, InputError> {
-    let p: PlanFile = toml::from_str(text).map_err(|e| {
-        let mut err = InputError::new(file, e.message().to_string());
-        if let Some(span) = e.span() {
-            err = err.at_line(text[..span.start.min(text.len())].matches('\n').count() + 1);
-        }
-        err
-    })?;
+    let p: PlanFile = crate::error::from_toml(file, text)?;
     let bad = |k: &str, m: String| InputError::new(file, m).at_key(k);
     let positive = |k: &str, v: f64| {
         if v.is_finite() && v > 0.0 {

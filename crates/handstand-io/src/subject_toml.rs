@@ -64,14 +64,7 @@ pub struct LoadedSubject {
 
 /// Parses a subject from the text of `file` (named in errors).
 pub fn parse_subject(file: &Path, text: &str) -> Result<LoadedSubject, InputError> {
-    let parsed: SubjectFile = toml::from_str(text).map_err(|e| {
-        let mut err = InputError::new(file, e.message().to_string());
-        if let Some(span) = e.span() {
-            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-            err = err.at_line(line);
-        }
-        err
-    })?;
+    let parsed: SubjectFile = crate::error::from_toml(file, text)?;
     let positive = |key: &str, v: Option<f64>| -> Result<(), InputError> {
         match v {
             Some(x) if !(x.is_finite() && x > 0.0) => Err(InputError::new(

@@ -146,49 +146,32 @@ fn fig2(presses: &[StudiedPress]) -> String {
     )
 }
 
+/// Trunk and leg angular velocity against time from IP, film solid and simulation dashed.
+fn velocity_panel(title: &str, film: &Analysis, sim: &Analysis) -> Panel {
+    let deg = |i: usize| move |x: &Frame| x.omega_rad_s[i].to_degrees();
+    Panel::Lines(LinePanel {
+        title: title.into(),
+        x_label: "time from IP (s)".into(),
+        y_label: "angular velocity (deg/s)".into(),
+        series: vec![
+            Series::new("trunk, film", vs_time(film, deg(1)), FILM, Stroke::Solid),
+            Series::new("trunk, simul", vs_time(sim, deg(1)), FILM, Stroke::Dashed),
+            Series::new("legs, film", vs_time(film, deg(2)), SIMUL, Stroke::Solid),
+            Series::new("legs, simul", vs_time(sim, deg(2)), SIMUL, Stroke::Dashed),
+        ],
+        reference_y: vec![0.0],
+        markers_x: vec![(
+            film.frames[film.phases.ghjf].time_s - film.frames[film.phases.ip].time_s,
+            "GHJF".into(),
+        )],
+        ..Default::default()
+    })
+}
+
 fn fig3(presses: &[StudiedPress]) -> String {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
-        .map(|p| {
-            let (f, s) = (&p.study.film, &p.study.simulation);
-            Panel::Lines(LinePanel {
-                title: p.label.clone(),
-                x_label: "time from IP (s)".into(),
-                y_label: "angular velocity (deg/s)".into(),
-                series: vec![
-                    Series::new(
-                        "trunk, film",
-                        vs_time(f, |x| x.omega_rad_s[1].to_degrees()),
-                        FILM,
-                        Stroke::Solid,
-                    ),
-                    Series::new(
-                        "trunk, simul",
-                        vs_time(s, |x| x.omega_rad_s[1].to_degrees()),
-                        FILM,
-                        Stroke::Dashed,
-                    ),
-                    Series::new(
-                        "legs, film",
-                        vs_time(f, |x| x.omega_rad_s[2].to_degrees()),
-                        SIMUL,
-                        Stroke::Solid,
-                    ),
-                    Series::new(
-                        "legs, simul",
-                        vs_time(s, |x| x.omega_rad_s[2].to_degrees()),
-                        SIMUL,
-                        Stroke::Dashed,
-                    ),
-                ],
-                reference_y: vec![0.0],
-                markers_x: vec![(
-                    f.frames[f.phases.ghjf].time_s - f.frames[f.phases.ip].time_s,
-                    "GHJF".into(),
-                )],
-                ..Default::default()
-            })
-        })
+        .map(|p| velocity_panel(&p.label, &p.study.film, &p.study.simulation))
         .collect();
     render_figure(
         "Figure 3. Trunk and leg angular velocity, film and simulation",
@@ -280,6 +263,41 @@ fn torque_panel(title: &str, series: Vec<Series>) -> Panel {
     })
 }
 
+/// The normalized shoulder torque of an analysis against its shoulder angle.
+fn torque_series(
+    label: impl Into<String>,
+    a: &Analysis,
+    color: &'static str,
+    stroke: Stroke,
+) -> Series {
+    Series::new(
+        label,
+        vs_shoulder(a, |x| x.shoulder_pct_planche),
+        color,
+        stroke,
+    )
+}
+
+/// One series per hip variant, in their own colours, dashed and dotted in turn.
+fn variant_series(variants: &[handstand::study::HipVariant]) -> Vec<Series> {
+    variants
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            torque_series(
+                format!("simul {:.0}", v.reduction_deg),
+                &v.analysis,
+                PALETTE[(2 + i) % PALETTE.len()],
+                if i % 2 == 0 {
+                    Stroke::Dashed
+                } else {
+                    Stroke::Dotted
+                },
+            )
+        })
+        .collect()
+}
+
 fn fig6(presses: &[StudiedPress]) -> String {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
@@ -287,18 +305,8 @@ fn fig6(presses: &[StudiedPress]) -> String {
             torque_panel(
                 &p.label,
                 vec![
-                    Series::new(
-                        "film",
-                        vs_shoulder(&p.study.film, |x| x.shoulder_pct_planche),
-                        FILM,
-                        Stroke::Solid,
-                    ),
-                    Series::new(
-                        "simul",
-                        vs_shoulder(&p.study.simulation, |x| x.shoulder_pct_planche),
-                        SIMUL,
-                        Stroke::Dashed,
-                    ),
+                    torque_series("film", &p.study.film, FILM, Stroke::Solid),
+                    torque_series("simul", &p.study.simulation, SIMUL, Stroke::Dashed),
                 ],
             )
         })
@@ -316,32 +324,10 @@ fn fig7(presses: &[StudiedPress]) -> String {
         .into_iter()
         .map(|p| {
             let mut series = vec![
-                Series::new(
-                    "film",
-                    vs_shoulder(&p.study.film, |x| x.shoulder_pct_planche),
-                    FILM,
-                    Stroke::Solid,
-                ),
-                Series::new(
-                    "simul",
-                    vs_shoulder(&p.study.simulation, |x| x.shoulder_pct_planche),
-                    SIMUL,
-                    Stroke::Solid,
-                ),
+                torque_series("film", &p.study.film, FILM, Stroke::Solid),
+                torque_series("simul", &p.study.simulation, SIMUL, Stroke::Solid),
             ];
-            for (i, v) in p.study.hip_variants.iter().enumerate() {
-                let stroke = if i % 2 == 0 {
-                    Stroke::Dashed
-                } else {
-                    Stroke::Dotted
-                };
-                series.push(Series::new(
-                    format!("simul {:.0}", v.reduction_deg),
-                    vs_shoulder(&v.analysis, |x| x.shoulder_pct_planche),
-                    PALETTE[(2 + i) % PALETTE.len()],
-                    stroke,
-                ));
-            }
+            series.extend(variant_series(&p.study.hip_variants));
             torque_panel(&p.label, series)
         })
         .collect();
@@ -364,18 +350,8 @@ fn fig8(presses: &[StudiedPress]) -> Option<String> {
         panels.push(torque_panel(
             &format!("{}: shoulder torque (sjt)", p.label),
             vec![
-                Series::new(
-                    "sjt, film",
-                    vs_shoulder(f, |x| x.shoulder_pct_planche),
-                    FILM,
-                    Stroke::Solid,
-                ),
-                Series::new(
-                    "sjt, simul",
-                    vs_shoulder(s, |x| x.shoulder_pct_planche),
-                    FILM,
-                    Stroke::Dashed,
-                ),
+                torque_series("sjt, film", f, FILM, Stroke::Solid),
+                torque_series("sjt, simul", s, FILM, Stroke::Dashed),
             ],
         ));
         panels.push(Panel::Lines(LinePanel {
@@ -439,54 +415,11 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
 
 /// Comparison figures of one film and its simulation (for `simulate --like`).
 pub fn comparison_figures(label: &str, film: &Analysis, sim: &Analysis) -> Vec<(String, String)> {
-    let vel = Panel::Lines(LinePanel {
-        title: label.into(),
-        x_label: "time from IP (s)".into(),
-        y_label: "angular velocity (deg/s)".into(),
-        series: vec![
-            Series::new(
-                "trunk, film",
-                vs_time(film, |x| x.omega_rad_s[1].to_degrees()),
-                FILM,
-                Stroke::Solid,
-            ),
-            Series::new(
-                "trunk, simul",
-                vs_time(sim, |x| x.omega_rad_s[1].to_degrees()),
-                FILM,
-                Stroke::Dashed,
-            ),
-            Series::new(
-                "legs, film",
-                vs_time(film, |x| x.omega_rad_s[2].to_degrees()),
-                SIMUL,
-                Stroke::Solid,
-            ),
-            Series::new(
-                "legs, simul",
-                vs_time(sim, |x| x.omega_rad_s[2].to_degrees()),
-                SIMUL,
-                Stroke::Dashed,
-            ),
-        ],
-        reference_y: vec![0.0],
-        ..Default::default()
-    });
     let torque = torque_panel(
         label,
         vec![
-            Series::new(
-                "film",
-                vs_shoulder(film, |x| x.shoulder_pct_planche),
-                FILM,
-                Stroke::Solid,
-            ),
-            Series::new(
-                "simul",
-                vs_shoulder(sim, |x| x.shoulder_pct_planche),
-                SIMUL,
-                Stroke::Dashed,
-            ),
+            torque_series("film", film, FILM, Stroke::Solid),
+            torque_series("simul", sim, SIMUL, Stroke::Dashed),
         ],
     );
     vec![
@@ -495,7 +428,7 @@ pub fn comparison_figures(label: &str, film: &Analysis, sim: &Analysis) -> Vec<(
             render_figure(
                 "Trunk and leg angular velocity, film and simulation",
                 "",
-                &[vel],
+                &[velocity_panel(label, film, sim)],
                 1,
             ),
         ),
@@ -512,24 +445,8 @@ pub fn variant_figure(
     base: &Analysis,
     variants: &[handstand::study::HipVariant],
 ) -> String {
-    let mut series = vec![Series::new(
-        "simul",
-        vs_shoulder(base, |x| x.shoulder_pct_planche),
-        SIMUL,
-        Stroke::Solid,
-    )];
-    for (i, v) in variants.iter().enumerate() {
-        series.push(Series::new(
-            format!("simul {:.0}", v.reduction_deg),
-            vs_shoulder(&v.analysis, |x| x.shoulder_pct_planche),
-            PALETTE[(2 + i) % PALETTE.len()],
-            if i % 2 == 0 {
-                Stroke::Dashed
-            } else {
-                Stroke::Dotted
-            },
-        ));
-    }
+    let mut series = vec![torque_series("simul", base, SIMUL, Stroke::Solid)];
+    series.extend(variant_series(variants));
     render_figure(
         "Shoulder torque with a deeper pike",
         "Hip angle at GHJF smaller by the stated degrees, everything else equal.",

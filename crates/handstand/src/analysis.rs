@@ -289,6 +289,16 @@ impl Analysis {
         }
     }
 
+    /// The frame of the largest bar (wrist) force magnitude over the whole trial, and that
+    /// magnitude in N.
+    pub fn peak_bar_force(&self) -> (usize, f64) {
+        self.frames
+            .iter()
+            .enumerate()
+            .map(|(k, f)| (k, f.loads[0].force_n.norm()))
+            .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best })
+    }
+
     /// Largest |horizontal CM offset from the wrist| from IP to FP, m.
     pub fn max_cm_horizontal_m(&self) -> f64 {
         self.movement()

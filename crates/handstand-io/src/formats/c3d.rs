@@ -149,15 +149,16 @@ fn text(bytes: &[u8]) -> String {
 }
 
 fn parse_parameters(r: &Reader, start: usize, end: usize) -> Result<Vec<Parameter>, C3dError> {
-    let mut groups: Vec<(i8, String)> = Vec::new();
-    let mut pending: Vec<(i8, String, ParamValue)> = Vec::new();
+    // Group ids are signed bytes; widened so that -(-128) does not overflow.
+    let mut groups: Vec<(i16, String)> = Vec::new();
+    let mut pending: Vec<(i16, String, ParamValue)> = Vec::new();
     let mut pos = start + 4;
     while pos + 2 <= end {
         let nchar = r.u8(pos, "a parameter record")? as i8;
         if nchar == 0 {
             break;
         }
-        let id = r.u8(pos + 1, "a parameter record")? as i8;
+        let id = r.u8(pos + 1, "a parameter record")? as i8 as i16;
         let n = nchar.unsigned_abs() as usize;
         let name = text(r.slice(pos + 2, n, "a parameter name")?).to_ascii_uppercase();
         let off_pos = pos + 2 + n;
@@ -172,7 +173,18 @@ fn parse_parameters(r: &Reader, start: usize, end: usize) -> Result<Vec<Paramete
                 .iter()
                 .map(|&d| d as usize)
                 .collect();
-            let count: usize = dims.iter().product();
+            // Up to 255 dimensions of up to 255 each: the product can overflow, and a count
+            // beyond the file is an error anyway.
+            let count = dims
+                .iter()
+                .try_fold(1usize, |a, &d| a.checked_mul(d))
+                .filter(|c| *c <= r.bytes.len())
+                .ok_or(C3dError {
+                    offset: off_pos + 3,
+                    message: format!(
+                        "parameter {name} has dimensions {dims:?}, more values than the file holds"
+                    ),
+                })?;
             let at = off_pos + 4 + ndims;
             let value = match kind {
                 -1 => ParamValue::Chars { bytes: r.slice(at, count, &format!("parameter {name}"))?.to_vec(), dims },
@@ -363,33 +375,6 @@ pub fn parse(bytes: &[u8]) -> Result<C3d, C3dError> {
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn dec_floats_decode() {
-        // 1.0 in VAX F: exponent 129, fraction 0 -> words 0x4080, 0x0000, stored LE per word.
-        assert_eq!(decode_f32(Processor::Dec, [0x80, 0x40, 0x00, 0x00]), 1.0);
-        assert_eq!(decode_f32(Processor::Dec, [0xc0, 0xc0, 0x00, 0x00]), -1.5);
-        assert_eq!(decode_f32(Processor::Dec, [0, 0, 0, 0]), 0.0);
-        assert_eq!(decode_f32(Processor::Mips, 2.5f32.to_be_bytes()), 2.5);
-    }
-
-    #[test]
-    fn garbage_is_an_error_not_a_panic() {
-        assert!(parse(&[]).is_err());
-        let mut b = vec![0u8; 1024];
-        b[0] = 2;
-        b[1] = 0x50;
-        b[512 + 3] = 99;
-        assert_eq!(parse(&b).unwrap_err().offset, 515);
-        b[512 + 3] = 84;
-        b[512 + 2] = 200;
-        assert!(parse(&b).is_err());
-    }
-}
-
 /// Coordinates this large (in any unit) are codes for a lost marker, not positions.
 pub const SENTINEL_ABS: f64 = 1e8;
 
@@ -450,9 +435,9 @@ pub fn to_markers(
     if invalid > 0 {
         let share = 100.0 * invalid as f64 / total.max(1) as f64;
         if invalid == total && !trust_invalid {
-            return Err(format!(
+            return Err(
                 "every point of every frame is flagged invalid (residual word negative), as SIMI writes its files: give --trust-invalid to use the coordinates anyway"
-            ));
+            .into());
         }
         notes.push(if trust_invalid {
             format!("{invalid} of {total} point samples ({share:.1} %) are flagged invalid (negative residual); their coordinates were used as asked (--trust-invalid)")
@@ -512,4 +497,31 @@ pub fn to_markers(
         y_down: false,
         notes,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dec_floats_decode() {
+        // 1.0 in VAX F: exponent 129, fraction 0 -> words 0x4080, 0x0000, stored LE per word.
+        assert_eq!(decode_f32(Processor::Dec, [0x80, 0x40, 0x00, 0x00]), 1.0);
+        assert_eq!(decode_f32(Processor::Dec, [0xc0, 0xc0, 0x00, 0x00]), -1.5);
+        assert_eq!(decode_f32(Processor::Dec, [0, 0, 0, 0]), 0.0);
+        assert_eq!(decode_f32(Processor::Mips, 2.5f32.to_be_bytes()), 2.5);
+    }
+
+    #[test]
+    fn garbage_is_an_error_not_a_panic() {
+        assert!(parse(&[]).is_err());
+        let mut b = vec![0u8; 1024];
+        b[0] = 2;
+        b[1] = 0x50;
+        b[512 + 3] = 99;
+        assert_eq!(parse(&b).unwrap_err().offset, 515);
+        b[512 + 3] = 84;
+        b[512 + 2] = 200;
+        assert!(parse(&b).is_err());
+    }
 }

@@ -151,6 +151,31 @@ fn centre(kp: &[[f64; 3]], min_conf: f64) -> Option<(f64, f64, f64)> {
     Some((cx, cy, size))
 }
 
+/// The people of one OpenPose frame file: each person's (x, y, confidence) keypoints.
+pub fn parse_openpose_frame(file: &Path, text: &str) -> Result<Vec<Vec<[f64; 3]>>, KeypointError> {
+    let err = |m: String| KeypointError {
+        file: file.to_path_buf(),
+        line: None,
+        message: m,
+    };
+    let v: Value = serde_json::from_str(text).map_err(|e| json_error(file, e))?;
+    let people = v
+        .get("people")
+        .and_then(Value::as_array)
+        .ok_or_else(|| err("no 'people' list: not an OpenPose keypoints file".into()))?;
+    people
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            p.get("pose_keypoints_2d").and_then(triples).ok_or_else(|| {
+                err(format!(
+                    "people[{i}].pose_keypoints_2d is not a list of x, y, confidence numbers"
+                ))
+            })
+        })
+        .collect()
+}
+
 /// Reads an OpenPose output folder: one `*.json` file per frame, in name order, at `fps`.
 /// Keypoints `0, 0, 0` or below `min_confidence` are missing.
 pub fn read_openpose_dir(
@@ -185,17 +210,9 @@ pub fn read_openpose_dir(
     for f in &files {
         let text = std::fs::read_to_string(f)
             .map_err(|e| err(f, None, format!("cannot read the file: {e}")))?;
-        let v: Value = serde_json::from_str(&text).map_err(|e| json_error(f, e))?;
-        let people = v.get("people").and_then(Value::as_array).ok_or_else(|| {
-            err(
-                f,
-                None,
-                "no 'people' list: not an OpenPose keypoints file".into(),
-            )
-        })?;
+        let people = parse_openpose_frame(f, &text)?;
         let mut here = Vec::new();
-        for (i, p) in people.iter().enumerate() {
-            let kp = p.get("pose_keypoints_2d").and_then(triples).ok_or_else(|| err(f, None, format!("people[{i}].pose_keypoints_2d is not a list of x, y, confidence numbers")))?;
+        for (i, kp) in people.into_iter().enumerate() {
             if kp.is_empty() {
                 continue;
             }
