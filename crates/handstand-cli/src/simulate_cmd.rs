@@ -190,9 +190,12 @@ fn lengths_from_subject(
 
 pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
     let subject = read_subject(&args.subject)?;
+    let mut key_names: Vec<String> = Vec::new();
     let (plan, lengths, source, film) = match (&args.plan, &args.like) {
         (Some(plan_path), _) => {
-            let plan = read_plan(plan_path)?;
+            let loaded = read_plan(plan_path)?;
+            let plan = loaded.plan;
+            key_names = loaded.key_names;
             let lengths = lengths_from_subject(&args.subject, &subject.subject)?;
             (plan, lengths, plan_path.clone(), None)
         }
@@ -221,8 +224,19 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         }
         (None, None) => return Err(Failure("give --plan or --like".into())),
     };
-    let sim_err =
-        |e: handstand::synthesis::SynthesisError| Failure(format!("{}: {e}", source.display()));
+    // An unbalanceable posture of a plan is named by its key in the file.
+    let sim_err = |e: handstand::synthesis::SynthesisError| match &e {
+        handstand::synthesis::SynthesisError::Unbalanceable { key: Some(k), .. }
+            if *k < key_names.len() =>
+        {
+            Failure(format!(
+                "{}: key '{}': {e}",
+                source.display(),
+                key_names[*k]
+            ))
+        }
+        _ => Failure(format!("{}: {e}", source.display())),
+    };
     let sim = simulate(&subject.subject, lengths, &plan).map_err(sim_err)?;
     let variants = hip_variants(&subject.subject, lengths, &plan, &sim, &args.hip_reduction)
         .map_err(sim_err)?;

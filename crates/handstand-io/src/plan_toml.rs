@@ -66,7 +66,7 @@ fn key(
 }
 
 /// Parses a plan from the text of `file` (named in errors).
-pub fn parse_plan(file: &Path, text: &str) -> Result<PressPlan, InputError> {
+pub fn parse_plan(file: &Path, text: &str) -> Result<LoadedPlan, InputError> {
     let p: PlanFile = crate::error::from_toml(file, text)?;
     let bad = |k: &str, m: String| InputError::new(file, m).at_key(k);
     let positive = |k: &str, v: f64| {
@@ -200,7 +200,7 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<PressPlan, InputError> {
         Some(x) if x.is_finite() && x >= 0.0 => Ok(x),
         Some(x) => Err(bad(k, format!("must be zero or more seconds (got {x})"))),
     };
-    Ok(PressPlan {
+    let plan = PressPlan {
         keys: order.iter().map(|&i| keys[i]).collect(),
         ghjf,
         profile,
@@ -210,10 +210,22 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<PressPlan, InputError> {
         sample_rate_hz: p.sample_rate_hz.map_or(Ok(DEFAULT_SAMPLE_RATE_HZ), |r| {
             positive("sample_rate_hz", r)
         })?,
+    };
+    Ok(LoadedPlan {
+        plan,
+        key_names: order.iter().map(|&i| names[i].clone()).collect(),
     })
 }
 
-pub fn read_plan(file: &Path) -> Result<PressPlan, InputError> {
+/// A plan as read, with the file's name for each key posture (`ip`, `via[0]`, `ghjf`, ...),
+/// in the plan's time order, for errors about a posture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedPlan {
+    pub plan: PressPlan,
+    pub key_names: Vec<String>,
+}
+
+pub fn read_plan(file: &Path) -> Result<LoadedPlan, InputError> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| InputError::new(file, format!("cannot read the file: {e}")))?;
     parse_plan(file, &text)
@@ -226,7 +238,7 @@ mod tests {
     const BASE: &str = "total_time_s = 6\npct_ip_to_ghjf = 37\n[ip]\nshoulder_deg = 10\nhip_deg = 90\n[ghjf]\nshoulder_deg = 140\nhip_deg = 35\n[fp]\nshoulder_deg = 180\nhip_deg = 180\n";
 
     fn parse(t: &str) -> Result<PressPlan, InputError> {
-        parse_plan(Path::new("p.toml"), t)
+        parse_plan(Path::new("p.toml"), t).map(|l| l.plan)
     }
 
     #[test]
