@@ -236,13 +236,15 @@ fn write_opensim(dir: &Path, a: &Analysis, sto: bool, trc: bool) -> Result<(), F
 /// Whether a trial file says it is synthetic (the project's generated examples do, in a
 /// leading comment).
 pub fn declares_synthetic(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .map(|t| {
-            t.lines()
-                .take_while(|l| l.starts_with('#'))
-                .any(|l| l.to_ascii_uppercase().contains("SYNTHETIC"))
-        })
-        .unwrap_or(false)
+    // Only the leading comment lines matter: read the first 4 KiB, not a whole trial.
+    use std::io::Read;
+    let mut head = Vec::with_capacity(4096);
+    let read = File::open(path).and_then(|f| f.take(4096).read_to_end(&mut head));
+    read.is_ok()
+        && String::from_utf8_lossy(&head)
+            .lines()
+            .take_while(|l| l.starts_with('#'))
+            .any(|l| l.to_ascii_uppercase().contains("SYNTHETIC"))
 }
 
 /// The trials named on the command line: files as given; a folder of trial files (.csv,

@@ -95,9 +95,10 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
         measured: list(&done, |p| {
             let f = film(p);
             format!(
-                "rises {:.0} cm, largest dip {:.1} cm",
+                "rises {:.0} cm, largest dip {:.1} cm (at shoulder angle {:.0}°)",
                 100.0 * f.cm_rise_m,
-                100.0 * f.cm_largest_drop_m
+                100.0 * f.cm_largest_drop_m,
+                f.cm_largest_drop_at_shoulder_rad.to_degrees()
             )
         }),
         reproduced: !done.is_empty()

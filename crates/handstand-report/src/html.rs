@@ -119,7 +119,7 @@ pub fn report(
             out,
             "<tr><td class=\"l\">{}{}</td><td>{:.1}</td><td>{:.1}</td><td>{:.0}</td><td>{:.0}</td><td>{:.1}</td><td class=\"l\"><a href=\"{id}/film/summary.json\">film</a>, <a href=\"{id}/simulation/summary.json\">simulation</a> (<code>timeseries.csv</code> beside each)</td><td class=\"l small\">{}</td></tr>",
             escape(&p.label),
-            if p.synthetic { " <b>(synthetic)</b>" } else { "" },
+            if p.synthetic && !p.label.to_ascii_lowercase().contains("synthetic") { " <b>(synthetic)</b>" } else { "" },
             f.model.total_mass_kg(),
             f.planche_torque_nm,
             f.shoulder_peak().pct_planche,

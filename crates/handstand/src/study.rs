@@ -114,6 +114,8 @@ pub struct PressMeasures {
     /// CM height rise from IP to FP, m, and the largest drop below its running maximum.
     pub cm_rise_m: f64,
     pub cm_largest_drop_m: f64,
+    /// The shoulder angle at the bottom of that drop, rad (NaN if the CM never drops).
+    pub cm_largest_drop_at_shoulder_rad: f64,
     pub max_cm_horizontal_m: f64,
     pub mean_cm_x_before_ghjf_m: f64,
     pub mean_cm_x_after_ghjf_m: f64,
@@ -132,10 +134,12 @@ impl PressMeasures {
             (w[1].shoulder_pct_planche - w[0].shoulder_pct_planche) / (w[1].time_s - w[0].time_s)
         });
         let mut running_max = f64::MIN;
-        let mut drop: f64 = 0.0;
+        let (mut drop, mut drop_at): (f64, f64) = (0.0, f64::NAN);
         for f in m {
             running_max = running_max.max(f.cm.y);
-            drop = drop.max(running_max - f.cm.y);
+            if running_max - f.cm.y > drop {
+                (drop, drop_at) = (running_max - f.cm.y, f.shoulder_angle_rad);
+            }
         }
         let mean_x = |s: &[crate::analysis::Frame]| {
             s.iter().map(|f| f.cm.x).sum::<f64>() / s.len().max(1) as f64
@@ -151,6 +155,7 @@ impl PressMeasures {
             torque_at_fp_pct: a.frames[fp].shoulder_pct_planche,
             cm_rise_m: a.frames[fp].cm.y - a.frames[ip].cm.y,
             cm_largest_drop_m: drop,
+            cm_largest_drop_at_shoulder_rad: drop_at,
             max_cm_horizontal_m: a.max_cm_horizontal_m(),
             mean_cm_x_before_ghjf_m: mean_x(&a.frames[ip..g]),
             mean_cm_x_after_ghjf_m: mean_x(&a.frames[g..=fp]),
