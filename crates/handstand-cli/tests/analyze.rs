@@ -8,14 +8,7 @@ const REQUIRED_COLUMNS: &str = "time_s, wrist_x_m, wrist_y_m, shoulder_x_m, shou
 #[test]
 fn analyze_writes_every_promised_column_and_key() {
     let out = scratch("analyze_example");
-    let stdout = ok(&[
-        "analyze",
-        s(&example("subject1.csv")),
-        "--subject",
-        s(&example("subject1.toml")),
-        "--out",
-        s(&out),
-    ]);
+    let stdout = analyze_example(1, &out, &[]);
     assert!(
         stdout.contains("SYNTHETIC") && stdout.contains("GHJF") && stdout.contains("% of planche"),
         "{stdout}"
@@ -78,46 +71,15 @@ fn analyze_writes_every_promised_column_and_key() {
 #[test]
 fn quiet_prints_nothing() {
     let out = scratch("analyze_quiet");
-    assert_eq!(
-        ok(&[
-            "analyze",
-            s(&example("subject3.csv")),
-            "-s",
-            s(&example("subject3.toml")),
-            "-o",
-            s(&out),
-            "--quiet"
-        ]),
-        ""
-    );
+    assert_eq!(analyze_example(3, &out, &["--quiet"]), "");
 }
 
 #[test]
 fn cutoff_none_and_auto_are_reported() {
     let out = scratch("analyze_cutoffs");
-    ok(&[
-        "analyze",
-        s(&example("subject2.csv")),
-        "-s",
-        s(&example("subject2.toml")),
-        "-o",
-        s(&out),
-        "-q",
-        "--cutoff",
-        "none",
-    ]);
+    analyze_example(2, &out, &["-q", "--cutoff", "none"]);
     assert!(json(&out.join("summary.json"))["cutoff_hz"].is_null());
-    ok(&[
-        "analyze",
-        s(&example("subject2.csv")),
-        "-s",
-        s(&example("subject2.toml")),
-        "-o",
-        s(&out),
-        "-q",
-        "--cutoff",
-        "auto",
-    ]);
+    analyze_example(2, &out, &["-q", "--cutoff", "auto"]);
     let c = &json(&out.join("summary.json"))["cutoff_hz"];
     for k in ["wrist_x", "ankle_y"] {
         let hz = c[k].as_f64().unwrap();
@@ -173,15 +135,7 @@ fn mirrored_film_is_detected_and_gives_the_same_torques() {
         s(&dir.join("m")),
         "-q",
     ]);
-    ok(&[
-        "analyze",
-        s(&example("subject1.csv")),
-        "-s",
-        s(&example("subject1.toml")),
-        "-o",
-        s(&dir.join("d")),
-        "-q",
-    ]);
+    analyze_example(1, &dir.join("d"), &["-q"]);
     let (m, d) = (
         json(&dir.join("m/summary.json")),
         json(&dir.join("d/summary.json")),
@@ -228,15 +182,7 @@ fn frame_rate_and_units_options() {
         "--units",
         "mm",
     ]);
-    ok(&[
-        "analyze",
-        s(&example("subject1.csv")),
-        "-s",
-        s(&example("subject1.toml")),
-        "-o",
-        s(&dir.join("m")),
-        "-q",
-    ]);
+    analyze_example(1, &dir.join("m"), &["-q"]);
     let (a, b) = (
         json(&dir.join("mm/summary.json")),
         json(&dir.join("m/summary.json")),

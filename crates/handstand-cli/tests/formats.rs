@@ -472,17 +472,7 @@ fn many_trials_at_once_with_a_table() {
 #[test]
 fn opensim_outputs_are_written() {
     let out = scratch("opensim_files");
-    ok(&[
-        "analyze",
-        s(&example("subject1.csv")),
-        "-s",
-        s(&example("subject1.toml")),
-        "-o",
-        s(&out),
-        "--sto",
-        "--trc",
-        "-q",
-    ]);
+    analyze_example(1, &out, &["--sto", "--trc", "-q"]);
     let angles = std::fs::read_to_string(out.join("angles.sto")).unwrap();
     assert!(
         angles.contains("inDegrees=yes")

@@ -180,15 +180,7 @@ fn simulate_a_plan_with_hip_variants() {
     // Same columns as analyze.
     let (h, _) = csv(&out.join("timeseries.csv"));
     let a = scratch("simulate_plan_analyze");
-    ok(&[
-        "analyze",
-        s(&example("subject1.csv")),
-        "-s",
-        s(&example("subject1.toml")),
-        "-o",
-        s(&a),
-        "-q",
-    ]);
+    analyze_example(1, &a, &["-q"]);
     assert_eq!(h, csv(&a.join("timeseries.csv")).0);
 }
 

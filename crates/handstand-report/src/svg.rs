@@ -158,35 +158,39 @@ fn legend_item_width(label: &str) -> f64 {
 }
 
 /// Writes the legend rows below a panel's plot area; returns nothing, advances no state.
+/// Where each legend entry goes: (x offset from the legend's left edge, row), wrapping rows
+/// at `LEGEND_W`.
+fn legend_layout(items: &[(String, &'static str, Stroke)]) -> Vec<(f64, usize)> {
+    let (mut x, mut row) = (0.0, 0);
+    items
+        .iter()
+        .map(|(label, _, _)| {
+            let w = legend_item_width(label);
+            if x > 0.0 && x + w > LEGEND_W {
+                x = 0.0;
+                row += 1;
+            }
+            let at = (x, row);
+            x += w;
+            at
+        })
+        .collect()
+}
+
+/// Writes the legend with its first row's baseline at (x0, y0).
 fn legend(out: &mut String, x0: f64, y0: f64, items: &[(String, &'static str, Stroke)]) {
-    let (mut x, mut y) = (x0, y0);
-    for (label, color, stroke) in items {
-        let w = legend_item_width(label);
-        if x > x0 && x + w > x0 + LEGEND_W {
-            x = x0;
-            y += 16.0;
-        }
+    for ((label, color, stroke), (dx, row)) in items.iter().zip(legend_layout(items)) {
+        let (x, y) = (x0 + dx, y0 + 16.0 * row as f64);
         let _ = write!(
             out,
             "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{color}\" stroke-width=\"2\"{}/><text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" {FONT}>{}</text>",
             x, y - 4.0, x + 22.0, y - 4.0, dash(*stroke), x + 27.0, y, escape(label)
         );
-        x += w;
     }
 }
 
 fn legend_rows(items: &[(String, &'static str, Stroke)]) -> usize {
-    let mut rows = if items.is_empty() { 0 } else { 1 };
-    let mut x = 0.0;
-    for (label, _, _) in items {
-        let w = legend_item_width(label);
-        if x > 0.0 && x + w > LEGEND_W {
-            rows += 1;
-            x = 0.0;
-        }
-        x += w;
-    }
-    rows
+    legend_layout(items).last().map_or(0, |(_, row)| row + 1)
 }
 
 fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f64) {

@@ -66,3 +66,22 @@ pub fn csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
             .collect(),
     )
 }
+
+/// `handstand analyze examples/subjectN.csv --subject examples/subjectN.toml --out OUT EXTRA...`,
+/// expecting success; returns stdout.
+pub fn analyze_example(n: usize, out: &Path, extra: &[&str]) -> String {
+    let (trial, subject) = (
+        example(&format!("subject{n}.csv")),
+        example(&format!("subject{n}.toml")),
+    );
+    let mut args = vec![
+        "analyze",
+        s(&trial),
+        "--subject",
+        s(&subject),
+        "--out",
+        s(out),
+    ];
+    args.extend_from_slice(extra);
+    ok(&args)
+}
