@@ -193,6 +193,16 @@ fn legend_rows(items: &[(String, &'static str, Stroke)]) -> usize {
     legend_layout(items).last().map_or(0, |(_, row)| row + 1)
 }
 
+fn panel_title(out: &mut String, ox: f64, oy: f64, title: &str) {
+    let _ = write!(
+        out,
+        "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"14\" font-weight=\"bold\" {FONT}>{}</text>",
+        ox + MARGIN_L,
+        oy + 20.0,
+        escape(title)
+    );
+}
+
 fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f64) {
     let plot_w = PANEL_W - MARGIN_L - MARGIN_R;
     let plot_h = PANEL_H - MARGIN_T - 46.0 - legend_space;
@@ -209,13 +219,7 @@ fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f
     });
     let sx = |x: f64| ox + MARGIN_L + (x - x0) / (x1 - x0) * plot_w;
     let sy = |y: f64| oy + MARGIN_T + (1.0 - (y - y0) / (y1 - y0)) * plot_h;
-    let _ = write!(
-        out,
-        "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"14\" font-weight=\"bold\" {FONT}>{}</text>",
-        ox + MARGIN_L,
-        oy + 20.0,
-        escape(&p.title)
-    );
+    panel_title(out, ox, oy, &p.title);
     let clip = format!("clip{}", out.len());
     let _ = write!(out, "<clipPath id=\"{clip}\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{plot_w:.1}\" height=\"{plot_h:.1}\"/></clipPath>", sx(x0), sy(y1));
     let xt = nice_ticks(x0, x1);
@@ -297,13 +301,7 @@ fn stick_panel(out: &mut String, ox: f64, oy: f64, p: &StickPanel, legend_space:
     let scale = (plot_w / (xh - xl + 0.2)).min(plot_h / (yh - yl + 0.2));
     let cx = ox + MARGIN_L + plot_w / 2.0 - scale * (xl + xh) / 2.0;
     let cy = oy + MARGIN_T + plot_h / 2.0 + scale * (yl + yh) / 2.0;
-    let _ = write!(
-        out,
-        "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"14\" font-weight=\"bold\" {FONT}>{}</text>",
-        ox + MARGIN_L,
-        oy + 20.0,
-        escape(&p.title)
-    );
+    panel_title(out, ox, oy, &p.title);
     // The bar, through the wrist at the origin.
     let _ = write!(
         out,

@@ -123,29 +123,17 @@ fn analysis_of_simulated_coordinates_matches_the_simulation() {
 fn mirrored_data_is_detected_and_gives_the_same_torques() {
     let model = subject().body_model(LENGTHS).unwrap();
     let mut press = synthesize(&model, &plan()).unwrap();
-    let direct = analyze(
-        &press.trial,
-        &subject(),
-        &AnalysisOptions {
-            cutoff: CutoffChoice::None,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let unfiltered = AnalysisOptions {
+        cutoff: CutoffChoice::None,
+        ..Default::default()
+    };
+    let direct = analyze(&press.trial, &subject(), &unfiltered).unwrap();
     press
         .trial
         .postures
         .iter_mut()
         .for_each(|p| *p = p.mirrored());
-    let a = analyze(
-        &press.trial,
-        &subject(),
-        &AnalysisOptions {
-            cutoff: CutoffChoice::None,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let a = analyze(&press.trial, &subject(), &unfiltered).unwrap();
     assert!(a.mirrored && a.warnings.iter().any(|w| w.contains("mirrored")));
     for (x, y) in a.frames.iter().zip(&direct.frames) {
         assert!((x.loads[1].torque_nm - y.loads[1].torque_nm).abs() < 1e-9);

@@ -479,14 +479,19 @@ pub fn parse_mediapipe_csv(
         }
     };
     if let (Some(lc), Some(xc), Some(yc)) = (col("landmark"), col("x"), col("y")) {
-        let (fc, vc) = (col("frame"), col("visibility"));
+        // One row per landmark: the frame column tells the frames apart.
+        let fc = col("frame").ok_or_else(|| {
+            err(
+                1,
+                "a table of one landmark per row needs a 'frame' column".into(),
+            )
+        })?;
+        let vc = col("visibility");
         let mut last_frame: Option<String> = None;
         for (line, row) in lines {
             let cells: Vec<&str> = row.split(',').map(|c| c.trim().trim_matches('"')).collect();
-            let frame_key = fc
-                .map(|c| cells.get(c).copied().unwrap_or("").to_string())
-                .unwrap_or_default();
-            if last_frame.as_ref() != Some(&frame_key) || fc.is_none() && frames.last().is_none() {
+            let frame_key = cells.get(fc).copied().unwrap_or("").to_string();
+            if last_frame.as_ref() != Some(&frame_key) {
                 frames.push([[f64::NAN, f64::NAN, 0.0]; 33]);
                 time_s.push(time_of(line, &cells, frames.len() - 1)?);
                 last_frame = Some(frame_key);
@@ -709,5 +714,16 @@ mod tests {
                 .message
                 .contains("no landmark columns")
         );
+        let long_without_frames = parse_mediapipe_csv(
+            Path::new("x.csv"),
+            "landmark,x,y\n16,1,2",
+            Some(25.0),
+            (1.0, 1.0),
+            0.5,
+        );
+        assert!(long_without_frames
+            .unwrap_err()
+            .message
+            .contains("'frame' column"));
     }
 }
