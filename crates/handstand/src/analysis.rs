@@ -117,6 +117,11 @@ pub const MIN_FRAMES_FILTERED: usize = 10;
 /// Why a trial cannot be analysed. Frames are numbered from 0.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnalysisError {
+    /// A trial built by hand with a different number of times and postures.
+    LengthMismatch {
+        times: usize,
+        postures: usize,
+    },
     TooFewFrames {
         frames: usize,
         needed: usize,
@@ -143,6 +148,9 @@ pub enum AnalysisError {
 impl fmt::Display for AnalysisError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            AnalysisError::LengthMismatch { times, postures } => {
+                write!(f, "the trial has {times} times but {postures} postures")
+            }
             AnalysisError::TooFewFrames { frames, needed } => write!(
                 f,
                 "{frames} frames are too few: at least {needed} are needed"
@@ -320,7 +328,13 @@ impl Analysis {
 }
 
 fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
-    let n = trial.time_s.len().min(trial.postures.len());
+    if trial.time_s.len() != trial.postures.len() {
+        return Err(AnalysisError::LengthMismatch {
+            times: trial.time_s.len(),
+            postures: trial.postures.len(),
+        });
+    }
+    let n = trial.time_s.len();
     if n < needed {
         return Err(AnalysisError::TooFewFrames { frames: n, needed });
     }

@@ -179,6 +179,21 @@ fn the_press_shows_the_papers_torque_shape() {
 }
 
 #[test]
+fn a_trial_with_more_times_than_postures_is_an_error() {
+    let model = subject().body_model(LENGTHS).unwrap();
+    let mut trial = synthesize(&model, &plan()).unwrap().trial;
+    trial.time_s.push(99.0);
+    let e = analyze(&trial, &subject(), &AnalysisOptions::default()).unwrap_err();
+    assert_eq!(
+        e,
+        handstand::analysis::AnalysisError::LengthMismatch {
+            times: 702,
+            postures: 701
+        }
+    );
+}
+
+#[test]
 fn bad_plans_are_errors() {
     let mut p = plan();
     p.keys[1].time_s = 7.0;
