@@ -267,20 +267,6 @@ pub fn parse_trial(file: &Path, text: &str, opts: &ReadOptions) -> Result<Loaded
     })
 }
 
-/// Reads and parses a trial file.
-pub fn read_trial(file: &Path, opts: &ReadOptions) -> Result<LoadedTrial, InputError> {
-    let bytes = std::fs::read(file)
-        .map_err(|e| InputError::new(file, format!("cannot read the file: {e}")))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let offset = e.utf8_error().valid_up_to();
-        InputError::new(
-            file,
-            format!("not UTF-8 text (invalid byte at offset {offset})"),
-        )
-    })?;
-    parse_trial(file, &text, opts)
-}
-
 /// Writes a trial in this format (metres, with a `time` column), each comment line first
 /// behind `# `.
 pub fn trial_to_csv(trial: &Trial, comment_lines: &[&str]) -> String {

@@ -77,12 +77,6 @@ impl Biquad {
         Ok(Self::from_warped(k / dual_pass_correction()))
     }
 
-    /// The single-pass cutoff in Hz that `winter_dual_pass` uses for `cutoff_hz`.
-    pub fn winter_single_pass_cutoff_hz(cutoff_hz: f64, sample_rate_hz: f64) -> f64 {
-        let k = (std::f64::consts::PI * cutoff_hz / sample_rate_hz).tan();
-        (k / dual_pass_correction()).atan() * sample_rate_hz / std::f64::consts::PI
-    }
-
     fn from_warped(k: f64) -> Self {
         let s2 = std::f64::consts::SQRT_2;
         let norm = 1.0 / (1.0 + s2 * k + k * k);
