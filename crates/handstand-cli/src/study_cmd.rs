@@ -179,7 +179,7 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
     let run = RunInfo {
         version: env!("CARGO_PKG_VERSION"),
         elapsed_ms: started.elapsed().as_secs_f64() * 1000.0,
-        analysis_options: format!("{:?}", opts),
+        options: opts,
     };
     write(
         &args.out.join("report.html"),

@@ -31,8 +31,9 @@ fn trial_text(rows: &[String]) -> String {
 
 const SUBJECT: &str = "mass_kg = 65\n";
 
-/// Runs analyze on the given trial and subject texts; returns stderr, asserting failure.
-fn fails(name: &str, trial: &str, subject: &str, extra: &[&str]) -> String {
+/// Runs analyze on the given trial and subject texts; returns what it printed (the error,
+/// nothing on stdout), asserting failure.
+fn analyze_fails(name: &str, trial: &str, subject: &str, extra: &[&str]) -> String {
     let dir = scratch(&format!("bad_{name}"));
     let (t, s) = (dir.join("trial.csv"), dir.join("subject.toml"));
     std::fs::write(&t, trial).unwrap();
@@ -46,14 +47,7 @@ fn fails(name: &str, trial: &str, subject: &str, extra: &[&str]) -> String {
         dir.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let o = handstand(&args);
-    let (_, err) = text(&o);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{name}: expected failure, stderr: {err}"
-    );
-    assert!(!err.contains("panicked"), "{name}: {err}");
+    let err = common::fails(&args);
     assert!(err.starts_with("error: "), "{name}: {err}");
     err
 }
@@ -64,13 +58,13 @@ fn file_in(err: &str, file: &str) -> bool {
 
 #[test]
 fn empty_trial() {
-    let e = fails("empty", "", SUBJECT, &[]);
+    let e = analyze_fails("empty", "", SUBJECT, &[]);
     assert!(file_in(&e, "trial.csv") && e.contains("empty"), "{e}");
 }
 
 #[test]
 fn missing_column() {
-    let e = fails("missing_col", "time,wrist_x,wrist_y\n0,0,0\n", SUBJECT, &[]);
+    let e = analyze_fails("missing_col", "time,wrist_x,wrist_y\n0,0,0\n", SUBJECT, &[]);
     assert!(
         e.contains("trial.csv:1:") && e.contains("missing column(s) shoulder_x"),
         "{e}"
@@ -79,7 +73,7 @@ fn missing_column() {
 
 #[test]
 fn duplicated_column() {
-    let e = fails("dup_col", &format!("{HEADER},hip_x\n"), SUBJECT, &[]);
+    let e = analyze_fails("dup_col", &format!("{HEADER},hip_x\n"), SUBJECT, &[]);
     assert!(
         e.contains("trial.csv:1:10: column 'hip_x'") && e.contains("more than once"),
         "{e}"
@@ -90,7 +84,7 @@ fn duplicated_column() {
 fn non_numeric_cell() {
     let mut r = rows(40);
     r[7] = r[7].replacen(",0,", ",zero,", 1);
-    let e = fails("non_numeric", &trial_text(&r), SUBJECT, &[]);
+    let e = analyze_fails("non_numeric", &trial_text(&r), SUBJECT, &[]);
     assert!(
         e.contains("trial.csv:9:2: column 'wrist_x': 'zero' is not a number"),
         "{e}"
@@ -105,7 +99,7 @@ fn long_gap() {
         c[4] = "";
         *row = c.join(",");
     }
-    let e = fails("long_gap", &trial_text(&r), SUBJECT, &[]);
+    let e = analyze_fails("long_gap", &trial_text(&r), SUBJECT, &[]);
     assert!(
         e.contains(
             "trial.csv:12:5: column 'shoulder_y': 10 missing values in a row (lines 12 to 21)"
@@ -118,7 +112,7 @@ fn long_gap() {
 fn time_not_increasing() {
     let mut r = rows(40);
     r[5] = r[5].replacen(&r[5].split(',').next().unwrap().to_string(), "0.1", 1);
-    let e = fails("time", &trial_text(&r), SUBJECT, &[]);
+    let e = analyze_fails("time", &trial_text(&r), SUBJECT, &[]);
     assert!(
         e.contains("trial.csv:7:1: column 'time'") && e.contains("does not increase"),
         "{e}"
@@ -127,7 +121,7 @@ fn time_not_increasing() {
 
 #[test]
 fn too_few_frames_for_the_filter() {
-    let e = fails("few", &trial_text(&rows(6)), SUBJECT, &[]);
+    let e = analyze_fails("few", &trial_text(&rows(6)), SUBJECT, &[]);
     assert!(
         file_in(&e, "trial.csv") && e.contains("6 frames are too few: at least 10"),
         "{e}"
@@ -143,7 +137,7 @@ fn zero_length_segment() {
         "{},{},{},{},{},{},{},{},{}",
         c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[5], c[6]
     );
-    let e = fails("zero_len", &trial_text(&r), SUBJECT, &[]);
+    let e = analyze_fails("zero_len", &trial_text(&r), SUBJECT, &[]);
     assert!(
         e.contains("trial.csv:14:") && e.contains("legs link has zero length"),
         "{e}"
@@ -152,7 +146,7 @@ fn zero_length_segment() {
 
 #[test]
 fn non_positive_mass() {
-    let e = fails("mass", &trial_text(&rows(40)), "mass_kg = 0\n", &[]);
+    let e = analyze_fails("mass", &trial_text(&rows(40)), "mass_kg = 0\n", &[]);
     assert!(
         e.contains("subject.toml: key 'mass_kg': must be a positive number"),
         "{e}"
@@ -161,7 +155,7 @@ fn non_positive_mass() {
 
 #[test]
 fn unknown_table() {
-    let e = fails(
+    let e = analyze_fails(
         "table",
         &trial_text(&rows(40)),
         "mass_kg = 60\ntable = \"plagenhoef\"\n",
@@ -175,13 +169,13 @@ fn unknown_table() {
 
 #[test]
 fn subject_not_toml() {
-    let e = fails("not_toml", &trial_text(&rows(40)), "mass_kg = = 60\n", &[]);
+    let e = analyze_fails("not_toml", &trial_text(&rows(40)), "mass_kg = = 60\n", &[]);
     assert!(e.contains("subject.toml:1:"), "{e}");
 }
 
 #[test]
 fn unknown_subject_key() {
-    let e = fails(
+    let e = analyze_fails(
         "unknown_key",
         &trial_text(&rows(40)),
         "mass_kg = 60\n[arms]\nlength = 0.6\n",
@@ -192,7 +186,7 @@ fn unknown_subject_key() {
 
 #[test]
 fn zero_length_override() {
-    let e = fails(
+    let e = analyze_fails(
         "zero_override",
         &trial_text(&rows(40)),
         "mass_kg = 60\n[trunk]\nlength_m = 0\n",
@@ -206,7 +200,7 @@ fn no_movement_found() {
     let still: Vec<String> = (0..40)
         .map(|k| format!("{},0,0,0,0.6,0,0.1,0.8,0.1", k as f64 / 32.0))
         .collect();
-    let e = fails("still", &trial_text(&still), SUBJECT, &[]);
+    let e = analyze_fails("still", &trial_text(&still), SUBJECT, &[]);
     assert!(
         e.contains("no movement found") && e.contains("--ip-time"),
         "{e}"
@@ -215,7 +209,7 @@ fn no_movement_found() {
 
 #[test]
 fn bad_cutoff_values() {
-    let e = fails(
+    let e = analyze_fails(
         "cutoff_nyquist",
         &trial_text(&rows(40)),
         SUBJECT,
@@ -252,7 +246,7 @@ fn missing_files() {
 
 #[test]
 fn fps_and_time_column_together() {
-    let e = fails(
+    let e = analyze_fails(
         "fps_time",
         &trial_text(&rows(40)),
         SUBJECT,

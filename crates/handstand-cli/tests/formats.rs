@@ -127,7 +127,7 @@ fn sports2d_pixel_trc() {
         0.01,
     );
     // Without a calibration, pixels are refused, not misread as metres.
-    let o = handstand(&[
+    let t = fails(&[
         "analyze",
         s(&f),
         "-s",
@@ -135,11 +135,11 @@ fn sports2d_pixel_trc() {
         "-o",
         s(&dir.join("x")),
     ]);
-    assert!(text_of(&o).contains("calibration"), "{}", text_of(&o));
+    assert!(t.contains("calibration"), "{t}");
     // The same file under another name says Units=m but spans hundreds of "metres".
     let g = dir.join("clip.trc");
     std::fs::write(&g, &text).unwrap();
-    let o = handstand(&[
+    let t = fails(&[
         "analyze",
         s(&g),
         "-s",
@@ -147,16 +147,7 @@ fn sports2d_pixel_trc() {
         "-o",
         s(&dir.join("y")),
     ]);
-    assert!(
-        text_of(&o).contains("looks like a pixel file"),
-        "{}",
-        text_of(&o)
-    );
-}
-
-fn text_of(o: &std::process::Output) -> String {
-    let (a, b) = text(o);
-    a + &b
+    assert!(t.contains("looks like a pixel file"), "{t}");
 }
 
 #[test]
@@ -212,7 +203,7 @@ fn mediapipe_csv_normalized() {
         ),
         0.01,
     );
-    let o = handstand(&[
+    let t = fails(&[
         "analyze",
         s(&f),
         "-s",
@@ -220,7 +211,7 @@ fn mediapipe_csv_normalized() {
         "-o",
         s(&dir.join("x")),
     ]);
-    assert!(text_of(&o).contains("--image-size"), "{}", text_of(&o));
+    assert!(t.contains("--image-size"), "{t}");
 }
 
 #[test]
@@ -255,83 +246,45 @@ fn kinovea_export_with_decimal_commas() {
 #[test]
 fn unknown_marker_names_and_broken_files() {
     let dir = scratch("fmt_broken");
-    let o = handstand(&[
-        "analyze",
-        s(&giant()),
-        "-s",
-        s(&example("subject2.toml")),
-        "-o",
-        s(&dir),
-        "--trust-invalid",
-        "--units",
-        "m",
-        "--markers",
-        "wrist=Nope",
-    ]);
-    let t = text_of(&o);
+    let subject = example("subject2.toml");
+    let fails_on = |file: &Path, extra: &[&str]| {
+        let mut args = vec!["analyze", s(file), "-s", s(&subject), "-o", s(&dir)];
+        args.extend_from_slice(extra);
+        fails(&args)
+    };
+    let t = fails_on(
+        &giant(),
+        &["--trust-invalid", "--units", "m", "--markers", "wrist=Nope"],
+    );
     assert!(
-        o.status.code() == Some(1)
-            && t.contains("no marker matches 'Nope' for the wrist")
-            && t.contains("Schulter li"),
+        t.contains("no marker matches 'Nope' for the wrist") && t.contains("Schulter li"),
         "{t}"
     );
     let bytes = std::fs::read(giant()).unwrap();
     let cut = dir.join("cut.c3d");
     std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
-    let t = text_of(&handstand(&[
-        "analyze",
-        s(&cut),
-        "-s",
-        s(&example("subject2.toml")),
-        "-o",
-        s(&dir),
-    ]));
+    let t = fails_on(&cut, &[]);
     assert!(
         t.contains("cut.c3d: byte offset") && t.contains("truncated"),
         "{t}"
     );
     let bad = dir.join("bad.trc");
     std::fs::write(&bad, "PathFileType\t4\nDataRate\tUnits\n30\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\tx\n").unwrap();
-    let t = text_of(&handstand(&[
-        "analyze",
-        s(&bad),
-        "-s",
-        s(&example("subject2.toml")),
-        "-o",
-        s(&dir),
-    ]));
+    let t = fails_on(&bad, &[]);
     assert!(
         t.contains("bad.trc:6: value 5 ('x') is not a number"),
         "{t}"
     );
     let k = dir.join("k.csv");
     std::fs::write(&k, "\"Time\";\"A/0/X\";\"A/0/Y\"\n0;1;2;3;4\n").unwrap();
-    let t = text_of(&handstand(&[
-        "analyze",
-        s(&k),
-        "--format",
-        "kinovea",
-        "-s",
-        s(&example("subject2.toml")),
-        "-o",
-        s(&dir),
-    ]));
+    let t = fails_on(&k, &["--format", "kinovea"]);
     assert!(
         t.contains("k.csv:2:") && t.contains("wrong separator"),
         "{t}"
     );
     let j = dir.join("m.json");
     std::fs::write(&j, "[{\"landmarks\": [1, 2]}]").unwrap();
-    let t = text_of(&handstand(&[
-        "analyze",
-        s(&j),
-        "--image-size",
-        "640x480",
-        "-s",
-        s(&example("subject2.toml")),
-        "-o",
-        s(&dir),
-    ]));
+    let t = fails_on(&j, &["--image-size", "640x480"]);
     assert!(
         t.contains("m.json: frame 0: 2 landmarks, MediaPipe Pose has 33"),
         "{t}"
@@ -369,7 +322,7 @@ fn real_giant_swing_end_to_end() {
     )
     .unwrap();
     // Without --trust-invalid the SIMI file has no valid point; without --units no unit.
-    let t = text_of(&handstand(&[
+    let t = fails(&[
         "analyze",
         s(&giant()),
         "-s",
@@ -378,7 +331,7 @@ fn real_giant_swing_end_to_end() {
         s(&out),
         "--units",
         "m",
-    ]));
+    ]);
     assert!(t.contains("--trust-invalid"), "{t}");
     ok(&[
         "analyze",

@@ -267,7 +267,7 @@ fn bad_plans_name_the_key() {
     // A subject without link lengths cannot be simulated from a plan.
     let subj = dir.join("s.toml");
     std::fs::write(&subj, "mass_kg = 60\n").unwrap();
-    let o = handstand(&[
+    let t = fails(&[
         "simulate",
         "--plan",
         s(&example("plan.toml")),
@@ -276,5 +276,5 @@ fn bad_plans_name_the_key() {
         "--out",
         s(&dir.join("o")),
     ]);
-    assert!(text(&o).1.contains("key 'arms.length_m'"), "{}", text(&o).1);
+    assert!(t.contains("key 'arms.length_m'"), "{t}");
 }

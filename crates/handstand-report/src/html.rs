@@ -11,7 +11,41 @@ use std::fmt::Write;
 pub struct RunInfo {
     pub version: &'static str,
     pub elapsed_ms: f64,
-    pub analysis_options: String,
+    pub options: handstand::analysis::AnalysisOptions,
+}
+
+/// The Methods list, from the options and plans this run actually used.
+fn methods(presses: &[StudiedPress], run: &RunInfo) -> String {
+    use handstand::analysis::CutoffChoice;
+    use handstand::profiles::Profile;
+    let filter = match run.options.cutoff {
+        CutoffChoice::None => "coordinates used unfiltered".to_string(),
+        CutoffChoice::Hz(hz) => format!("coordinates low-passed at {hz} Hz by Winter's zero-lag second-order Butterworth"),
+        CutoffChoice::Auto => "coordinates low-passed by Winter's zero-lag Butterworth at a cutoff per coordinate from residual analysis".to_string(),
+    };
+    let simulation = presses.first().map_or_else(String::new, |p| {
+        let profile = match p.study.plan.profile {
+            Profile::ConstantVelocity { edge_s } => format!("constant-velocity profile with {edge_s} s smoothstep edges"),
+            Profile::MinimumJerk => "minimum-jerk profile".to_string(),
+        };
+        format!(
+            "<li>Simulation: {profile}, {} samples/s, CM held above the wrist by the paper's Equation 2; a press that did not reach the handstand is simulated to a straight handstand, keeping its time to GHJF and giving {:.0} % of the total to the rest.</li>",
+            p.study.plan.sample_rate_hz,
+            100.0 * handstand::synthesis::SHARE_AFTER_GHJF_IF_INCOMPLETE
+        )
+    });
+    let given = run.options.phases;
+    let override_note =
+        if given.ip_time_s.is_some() || given.ghjf_time_s.is_some() || given.fp_time_s.is_some() {
+            ", except where times were given"
+        } else {
+            ""
+        };
+    format!(
+        "<h2>Methods</h2><ul class=\"small\"><li>Analysis: {filter}.</li><li>Segment parameters: each subject file's table (Dempster 1955 as tabulated by Winter unless it names another), scaled to the subject; link lengths from the subject file or the median digitized distances.</li><li>Phases: IP and FP where the trunk and legs start and stop turning ({:.0} % of the peak angular speed, sustained for {} s, then back to the rest minimum); GHJF at the smallest hip angle between them{override_note}.</li>{simulation}<li>Signs: counterclockwise positive with the gymnast facing +x; the planche needs a clockwise shoulder torque, so a flexor effort is a positive percentage of the planche.</li></ul>",
+        100.0 * given.threshold,
+        handstand::phases::MIN_MOVING_S
+    )
 }
 
 const STYLE: &str = "body{font-family:Helvetica,Arial,sans-serif;max-width:1400px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}
@@ -83,7 +117,22 @@ pub fn report(
             escape(&ids.join(", "))
         );
     }
-    out.push_str("<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist), and simulated again with the hip angle at GHJF reduced by 5 and 10 degrees.</p>");
+    let reductions: Vec<String> = presses.first().map_or_else(Vec::new, |p| {
+        p.study
+            .hip_variants
+            .iter()
+            .map(|v| format!("{}", v.reduction_deg))
+            .collect()
+    });
+    let variants = if reductions.is_empty() {
+        String::new()
+    } else {
+        format!(
+            ", and simulated again with the hip angle at GHJF reduced by {} degrees",
+            reductions.join(", ")
+        )
+    };
+    let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
 
     out.push_str("<h2>Findings of the paper, checked</h2><table><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th></tr>");
     for f in findings {
@@ -131,11 +180,8 @@ pub fn report(
     }
     out.push_str("</table>");
 
-    let _ = write!(
-        out,
-        "<h2>Methods</h2><ul class=\"small\"><li>Analysis: {}.</li><li>Segment parameters: Dempster (1955) as tabulated by Winter, scaled to each subject unless a subject file chooses another table; link lengths from the subject file or the median digitized distances.</li><li>Phases: IP and FP where the trunk and legs start and stop turning (5 % of the peak angular speed, sustained for 0.25 s, then back to the rest minimum); GHJF at the smallest hip angle between them.</li><li>Simulation: constant-velocity profile with 0.5 s smoothstep edges, 100 samples/s, CM held above the wrist by the paper's Equation 2; a press that did not reach the handstand is simulated to a straight handstand, keeping its time to GHJF and giving 65 % of the total to the rest.</li><li>Signs: counterclockwise positive with the gymnast facing +x; the planche needs a clockwise shoulder torque, so a flexor effort is a positive percentage of the planche.</li></ul></body></html>",
-        escape(&run.analysis_options)
-    );
+    out.push_str(&methods(presses, run));
+    out.push_str("</body></html>");
     out.push('\n');
     out
 }

@@ -85,3 +85,16 @@ pub fn analyze_example(n: usize, out: &Path, extra: &[&str]) -> String {
     args.extend_from_slice(extra);
     ok(&args)
 }
+
+/// Runs and expects exit status 1 (a clear error, not a panic); returns stdout and stderr.
+pub fn fails(args: &[&str]) -> String {
+    let o = handstand(args);
+    let (out, err) = text(&o);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "handstand {args:?} should fail: {out}{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    out + &err
+}
