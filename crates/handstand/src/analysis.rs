@@ -478,19 +478,7 @@ pub fn analyze(
 
     let cutoff = match opts.cutoff {
         CutoffChoice::None => CutoffUsed::None,
-        CutoffChoice::Hz(hz) => {
-            for c in 0..8 {
-                let y = zero_lag_low_pass(&data.coordinate(c), hz, sample_rate_hz).map_err(
-                    |error| AnalysisError::Filter {
-                        coordinate: COORDINATE_NAMES[c],
-                        error,
-                    },
-                )?;
-                data.set_coordinate(c, &y);
-            }
-            CutoffUsed::Hz(hz)
-        }
-        CutoffChoice::Auto => {
+        choice => {
             let mut chosen = [0.0; 8];
             for (c, slot) in chosen.iter_mut().enumerate() {
                 let err = |error| AnalysisError::Filter {
@@ -498,14 +486,23 @@ pub fn analyze(
                     error,
                 };
                 let x = data.coordinate(c);
-                let r = residual_analysis(&x, sample_rate_hz).map_err(err)?;
+                *slot = match choice {
+                    CutoffChoice::Hz(hz) => hz,
+                    _ => {
+                        residual_analysis(&x, sample_rate_hz)
+                            .map_err(err)?
+                            .cutoff_hz
+                    }
+                };
                 data.set_coordinate(
                     c,
-                    &zero_lag_low_pass(&x, r.cutoff_hz, sample_rate_hz).map_err(err)?,
+                    &zero_lag_low_pass(&x, *slot, sample_rate_hz).map_err(err)?,
                 );
-                *slot = r.cutoff_hz;
             }
-            CutoffUsed::PerCoordinate(chosen)
+            match choice {
+                CutoffChoice::Hz(hz) => CutoffUsed::Hz(hz),
+                _ => CutoffUsed::PerCoordinate(chosen),
+            }
         }
     };
 
