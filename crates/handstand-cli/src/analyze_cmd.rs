@@ -13,11 +13,10 @@ use handstand::phases::PhaseOptions;
 use handstand::uncertainty::{
     assess, NoiseModel, Uncertainty, UncertaintyOptions, DEFAULT_CUTOFF_SD_HZ,
 };
-use handstand_io::output::{
-    summary, uncertainty_json, write_timeseries_with_bands, SummaryContext,
-};
+use handstand_io::output::{write_timeseries_with_bands, TrialRow};
 use handstand_io::read::LoadedTrial;
 use handstand_io::subject_toml::{read_subject, LoadedSubject};
+use handstand_io::summary::{summary, uncertainty_summary, Summary, SummaryContext};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -313,11 +312,7 @@ fn write_file(
 }
 
 /// Writes timeseries.csv and summary.json into `dir`.
-pub fn write_outputs(
-    dir: &Path,
-    a: &Analysis,
-    ctx: &SummaryContext,
-) -> Result<serde_json::Value, Failure> {
+pub fn write_outputs(dir: &Path, a: &Analysis, ctx: &SummaryContext) -> Result<Summary, Failure> {
     write_outputs_with_bands(dir, a, ctx, None)
 }
 
@@ -327,20 +322,27 @@ pub fn write_outputs_with_bands(
     a: &Analysis,
     ctx: &SummaryContext,
     bands: Option<&Uncertainty>,
-) -> Result<serde_json::Value, Failure> {
+) -> Result<Summary, Failure> {
     std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, "create the output folder", e))?;
     write_file(&dir.join("timeseries.csv"), |w| {
         write_timeseries_with_bands(w, a, bands)
     })?;
     let mut s = summary(a, ctx);
-    if let Some(u) = bands {
-        s["uncertainty"] = uncertainty_json(u);
-    }
-    let sj = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&s)
-        .map_err(|e| Failure(format!("{}: cannot encode the summary: {e}", sj.display())))?;
-    std::fs::write(&sj, text + "\n").map_err(|e| io_failure(&sj, "write", e))?;
+    s.uncertainty = bands.map(uncertainty_summary);
+    write_summary(&dir.join("summary.json"), &s)?;
     Ok(s)
+}
+
+/// Writes a summary.json (pretty, with a final newline): an analysis's `Summary`, or
+/// `strength`'s `StrengthSummary`.
+pub fn write_summary(path: &Path, s: &impl serde::Serialize) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(s).map_err(|e| {
+        Failure(format!(
+            "{}: cannot encode the summary: {e}",
+            path.display()
+        ))
+    })?;
+    std::fs::write(path, text + "\n").map_err(|e| io_failure(path, "write", e))
 }
 
 /// Writes the OpenSim files that were asked for.
@@ -425,7 +427,7 @@ fn analyze_one(
     args: &AnalyzeArgs,
     dir: &Path,
     batch: bool,
-) -> Result<(Analysis, serde_json::Value), Failure> {
+) -> Result<(Analysis, Summary), Failure> {
     let subject = subject_for(trial, args, batch)?;
     let loaded = load_trial(
         trial,
@@ -509,7 +511,7 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} trials {elapsed}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let results: Vec<Result<serde_json::Value, Failure>> = trials
+    let results: Vec<Result<Summary, Failure>> = trials
         .par_iter()
         .zip(names.par_iter())
         .progress_with(bar.clone())
@@ -521,13 +523,10 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
             .iter()
             .zip(&names)
             .zip(&results)
-            .map(|((t, n), r)| {
-                (
-                    t.display().to_string(),
-                    n.clone(),
-                    r.as_ref().ok().cloned(),
-                    r.as_ref().err().map(|e| e.to_string()),
-                )
+            .map(|((t, n), r)| TrialRow {
+                trial: t.display().to_string(),
+                folder: n.clone(),
+                outcome: r.as_ref().map_err(|e| e.to_string()),
             })
             .collect::<Vec<_>>(),
     );

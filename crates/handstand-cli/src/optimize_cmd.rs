@@ -1,18 +1,21 @@
 //! `handstand optimize`: the optimal press from an initial position to the handstand
 //! (`handstand::optimal_press`), analysed and written as `analyze` writes a film.
 
-use crate::analyze_cmd::{context, declares_synthetic, placed, write_outputs, AnalysisInputArgs};
-use crate::failure::{io_failure, Failure};
+use crate::analyze_cmd::{
+    context, declares_synthetic, placed, write_outputs, write_summary, AnalysisInputArgs,
+};
+use crate::failure::Failure;
 use clap::{Args, ValueEnum};
 use handstand::analysis::Analysis;
 use handstand::optimal_press::{
     optimize, GhjfShare, Objective, OptimalPress, PressProblem, SolverOptions, Transcription,
 };
 use handstand::segments::BodyModel;
-use handstand_io::output::SummaryContext;
 use handstand_io::subject_toml::read_subject;
+use handstand_io::summary::{
+    ObjectiveSummary, OptimizationSummary, SolverSummary, Summary, SummaryContext,
+};
 use handstand_io::InputError;
-use serde_json::json;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -288,30 +291,34 @@ pub fn write_press(
     ctx: &SummaryContext,
     solve_s: f64,
     like: Option<&std::path::Path>,
-) -> Result<serde_json::Value, Failure> {
+) -> Result<Summary, Failure> {
     let mut s = write_outputs(dir, analysis, ctx)?;
-    s["objective"] = json!({ "name": press.objective.name(), "value": press.objective_value, "effort_J_s": press.effort });
-    s["solver"] = json!({
-        "converged": press.solver.converged, "iterations": press.solver.iterations, "starts": press.solver.starts,
-        "converged_starts": press.solver.converged_starts, "spread": press.solver.spread, "solve_s": solve_s,
+    s.objective = Some(ObjectiveSummary {
+        effort_J_s: press.effort,
+        name: press.objective.name().to_string(),
+        value: press.objective_value,
     });
-    s["optimization"] = json!({
-        "time_s": pb.time_s, "ip_shoulder_deg": pb.ip_shoulder_rad.to_degrees(), "ip_hip_deg": pb.ip_hip_rad.to_degrees(),
-        "hip_min_deg": pb.hip_min_rad.to_degrees(), "ghjf_share": press.ghjf_share,
-        "ghjf_share_free": matches!(pb.ghjf_share, GhjfShare::Free), "ghjf_time_s": press.ghjf_time_s,
-        "spans": pb.transcription.spans, "like": like.map(|p| p.display().to_string()),
+    s.solver = Some(SolverSummary {
+        converged: press.solver.converged,
+        converged_starts: press.solver.converged_starts,
+        iterations: press.solver.iterations,
+        solve_s,
+        spread: press.solver.spread,
+        starts: press.solver.starts,
     });
-    write_json(&dir.join("summary.json"), &s)?;
+    s.optimization = Some(OptimizationSummary {
+        ghjf_share: press.ghjf_share,
+        ghjf_share_free: matches!(pb.ghjf_share, GhjfShare::Free),
+        ghjf_time_s: press.ghjf_time_s,
+        hip_min_deg: pb.hip_min_rad.to_degrees(),
+        ip_hip_deg: pb.ip_hip_rad.to_degrees(),
+        ip_shoulder_deg: pb.ip_shoulder_rad.to_degrees(),
+        like: like.map(|p| p.display().to_string()),
+        spans: pb.transcription.spans,
+        time_s: pb.time_s,
+    });
+    write_summary(&dir.join("summary.json"), &s)?;
     Ok(s)
-}
-
-/// Writes a JSON value, pretty, with a final newline.
-pub fn write_json(path: &std::path::Path, v: &serde_json::Value) -> Result<(), Failure> {
-    std::fs::write(
-        path,
-        serde_json::to_string_pretty(v).unwrap_or_default() + "\n",
-    )
-    .map_err(|e| io_failure(path, "write", e))
 }
 
 fn print_report(

@@ -1,16 +1,19 @@
 //! `handstand simulate`: smooth presses from a plan or like a film, and deeper-pike variants.
 
-use crate::analyze_cmd::{context, declares_synthetic, placed, write_outputs, AnalysisInputArgs};
+use crate::analyze_cmd::{
+    context, declares_synthetic, placed, write_outputs, write_summary, AnalysisInputArgs,
+};
 use crate::failure::{io_failure, Failure};
 use clap::Args;
 use handstand::analysis::{Analysis, FrameValue};
 use handstand::study::{hip_variants, over_normalized_time, HipVariant};
 use handstand::synthesis::{plan_like, simulate, PressPlan};
-use handstand_io::output::{summary, SummaryContext};
 use handstand_io::plan_toml::{check_ghjf_hip, read_plan};
 use handstand_io::subject_toml::read_subject;
+use handstand_io::summary::{
+    summary, HipVariantSummary, KeyPostureSummary, SimulationSummary, Summary, SummaryContext,
+};
 use handstand_io::InputError;
-use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -104,27 +107,42 @@ pub fn simulation_summary(
     plan: &PressPlan,
     variants: &[HipVariant],
     source: &str,
-) -> Value {
+) -> Summary {
     let ctx = SummaryContext {
         input: source.to_string(),
         synthetic: true,
         ..Default::default()
     };
     let mut s = summary(sim, &ctx);
-    let keys: Vec<Value> = plan
-        .keys
-        .iter()
-        .map(|k| json!({ "time_s": k.time_s, "shoulder_deg": k.shoulder_rad.to_degrees(), "hip_deg": k.hip_rad.to_degrees(), "cm_x_m": k.cm_x_m }))
-        .collect();
-    s["simulation"] = json!({ "profile": format!("{:?}", plan.profile), "wrist": format!("{:?}", plan.wrist), "sample_rate_hz": plan.sample_rate_hz, "key_postures": keys, "ghjf_key": plan.ghjf });
-    s["hip_variants"] = variants
-        .iter()
-        .map(|v| {
-            json!({ "reduction_deg": v.reduction_deg, "peak_shoulder_pct_planche": v.analysis.shoulder_peak().pct_planche,
-                    "peak_change_pct_points": v.peak_change_pct_points, "shoulder_impulse_Nms": v.analysis.shoulder_impulse_nms(),
-                    "impulse_change_pct": v.impulse_change_pct, "folder": variant_folder(v.reduction_deg) })
-        })
-        .collect();
+    s.simulation = Some(SimulationSummary {
+        ghjf_key: plan.ghjf,
+        key_postures: plan
+            .keys
+            .iter()
+            .map(|k| KeyPostureSummary {
+                cm_x_m: k.cm_x_m,
+                hip_deg: k.hip_rad.to_degrees(),
+                shoulder_deg: k.shoulder_rad.to_degrees(),
+                time_s: k.time_s,
+            })
+            .collect(),
+        profile: format!("{:?}", plan.profile),
+        sample_rate_hz: plan.sample_rate_hz,
+        wrist: format!("{:?}", plan.wrist),
+    });
+    s.hip_variants = Some(
+        variants
+            .iter()
+            .map(|v| HipVariantSummary {
+                folder: variant_folder(v.reduction_deg),
+                impulse_change_pct: v.impulse_change_pct,
+                peak_change_pct_points: v.peak_change_pct_points,
+                peak_shoulder_pct_planche: v.analysis.shoulder_peak().pct_planche,
+                reduction_deg: v.reduction_deg,
+                shoulder_impulse_Nms: v.analysis.shoulder_impulse_nms(),
+            })
+            .collect(),
+    );
     s
 }
 
@@ -154,13 +172,10 @@ pub fn write_simulation(
             ..Default::default()
         },
     )?;
-    let s = simulation_summary(sim, plan, variants, source);
-    let path = dir.join("summary.json");
-    std::fs::write(
-        &path,
-        serde_json::to_string_pretty(&s).unwrap_or_default() + "\n",
-    )
-    .map_err(|e| io_failure(&path, "write", e))?;
+    write_summary(
+        &dir.join("summary.json"),
+        &simulation_summary(sim, plan, variants, source),
+    )?;
     for v in variants {
         let ctx = SummaryContext {
             input: format!(

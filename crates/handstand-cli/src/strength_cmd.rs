@@ -3,9 +3,11 @@
 //! largest utilisation smallest (`optimal_press` with `Objective::Utilisation`), and the
 //! verdict: feasible, coordination or strength.
 
-use crate::analyze_cmd::{context, declares_synthetic, placed, write_outputs, AnalysisInputArgs};
+use crate::analyze_cmd::{
+    context, declares_synthetic, placed, write_outputs, write_summary, AnalysisInputArgs,
+};
 use crate::failure::Failure;
-use crate::optimize_cmd::{parse_share, write_json, write_press};
+use crate::optimize_cmd::{parse_share, write_press};
 use clap::Args;
 use handstand::analysis::Analysis;
 use handstand::optimal_press::{optimize, GhjfShare, Objective, PressProblem};
@@ -13,9 +15,11 @@ use handstand::strength::{
     check, utilisation_series, Capacities, Direction, StrengthCheck, Verdict,
 };
 use handstand_io::capacity_toml::read_capacities;
-use handstand_io::output::SummaryContext;
+use handstand_io::columns::utilisation_column;
 use handstand_io::subject_toml::read_subject;
-use serde_json::{json, Value};
+use handstand_io::summary::{
+    CapacitySummary, MotionCheck, OptimalCheck, StrengthSummary, SummaryContext,
+};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -80,7 +84,8 @@ fn with_utilisation(dir: &Path, a: &Analysis, caps: &Capacities) -> Result<(), F
         out.push_str(line);
         if k == 0 {
             for d in Direction::ALL {
-                out.push_str(&format!(",{}_utilisation", d.name()));
+                out.push(',');
+                out.push_str(&utilisation_column(d));
             }
         } else {
             for v in u[k - 1] {
@@ -93,16 +98,18 @@ fn with_utilisation(dir: &Path, a: &Analysis, caps: &Capacities) -> Result<(), F
 }
 
 /// A motion's check as summary.json states it.
-fn check_json(a: &Analysis, c: &StrengthCheck) -> Value {
+fn motion_check(a: &Analysis, c: &StrengthCheck) -> MotionCheck {
     let f = |k: usize| &a.frames[k];
-    json!({
-        "max_utilisation": c.max_utilisation,
-        "max_direction": c.max_direction.name(),
-        "max_time_s": f(c.max_frame).time_s,
-        "max_shoulder_angle_deg": f(c.max_frame).shoulder_angle_rad.to_degrees(),
-        "first_failure_time_s": c.first_failure.map(|k| f(k).time_s),
-        "first_failure_shoulder_angle_deg": c.first_failure.map(|k| f(k).shoulder_angle_rad.to_degrees()),
-    })
+    MotionCheck {
+        first_failure_shoulder_angle_deg: c
+            .first_failure
+            .map(|k| f(k).shoulder_angle_rad.to_degrees()),
+        first_failure_time_s: c.first_failure.map(|k| f(k).time_s),
+        max_direction: c.max_direction.name().to_string(),
+        max_shoulder_angle_deg: f(c.max_frame).shoulder_angle_rad.to_degrees(),
+        max_time_s: f(c.max_frame).time_s,
+        max_utilisation: c.max_utilisation,
+    }
 }
 
 pub fn run(args: &StrengthArgs) -> Result<(), Failure> {
@@ -185,21 +192,25 @@ pub fn run(args: &StrengthArgs) -> Result<(), Failure> {
         Some(&args.trial),
     )?;
     with_utilisation(&dir.join("optimal"), &optimal, &caps.capacities)?;
-    let mut optimal_json = check_json(&optimal, &optimal_check);
-    optimal_json["converged"] = json!(press.solver.converged);
-    optimal_json["ghjf_share"] = json!(press.ghjf_share);
-    optimal_json["time_s"] = json!(pb.time_s);
-    optimal_json["hip_min_deg"] = json!(pb.hip_min_rad.to_degrees());
-    let summary = json!({
-        "trial": args.trial.display().to_string(),
-        "synthetic": film_ctx.synthetic,
-        "capacity": { "file": args.capacity.display().to_string(), "source": caps.source },
-        "film": check_json(&film, &film_check),
-        "optimal": optimal_json,
-        "verdict": verdict.name(),
-        "notes": notes,
-    });
-    write_json(&dir.join("summary.json"), &summary)?;
+    let summary = StrengthSummary {
+        capacity: CapacitySummary {
+            file: args.capacity.display().to_string(),
+            source: caps.source.clone(),
+        },
+        film: motion_check(&film, &film_check),
+        notes: notes.clone(),
+        optimal: OptimalCheck {
+            converged: press.solver.converged,
+            check: motion_check(&optimal, &optimal_check),
+            ghjf_share: press.ghjf_share,
+            hip_min_deg: pb.hip_min_rad.to_degrees(),
+            time_s: pb.time_s,
+        },
+        synthetic: film_ctx.synthetic,
+        trial: args.trial.display().to_string(),
+        verdict: verdict.name().to_string(),
+    };
+    write_summary(&dir.join("summary.json"), &summary)?;
     staged.commit()?;
     if !args.quiet {
         print_report(args, &film, &film_check, &optimal_check, verdict, &notes);

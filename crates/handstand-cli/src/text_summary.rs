@@ -1,12 +1,12 @@
 //! The short human-readable summary printed after an analysis.
 
 use handstand::analysis::{Analysis, CutoffUsed};
-use serde_json::Value;
+use handstand_io::summary::{Summary, UncertaintySummary};
 use std::path::Path;
 
-pub fn print_summary(a: &Analysis, s: &Value, out: &Path) {
-    let input = s["input"].as_str().unwrap_or("");
-    let tag = if s["synthetic"].as_bool() == Some(true) {
+pub fn print_summary(a: &Analysis, s: &Summary, out: &Path) {
+    let input = &s.input;
+    let tag = if s.synthetic {
         "  [SYNTHETIC press, not a measurement]"
     } else {
         ""
@@ -92,30 +92,23 @@ pub fn print_summary(a: &Analysis, s: &Value, out: &Path) {
             )
         }
     );
-    print_band(&s["uncertainty"]);
+    if let Some(u) = &s.uncertainty {
+        print_band(u);
+    }
     println!(
         "  bar force peak {:.0} N = {:.2} body weights at {:.2} s",
-        s["peak_bar_force_N"].as_f64().unwrap_or(f64::NAN),
-        s["peak_bar_force_body_weights"]
-            .as_f64()
-            .unwrap_or(f64::NAN),
-        s["peak_bar_force_time_s"].as_f64().unwrap_or(f64::NAN)
+        s.peak_bar_force_N, s.peak_bar_force_body_weights, s.peak_bar_force_time_s
     );
-    let b = &s["balance"];
-    let cm = |v: &serde_json::Value| {
-        v.as_f64()
-            .map_or("-".into(), |x| format!("{:+.1} cm", 100.0 * x))
-    };
+    let b = &s.balance;
+    let cm = |v: Option<f64>| v.map_or("-".into(), |x| format!("{:+.1} cm", 100.0 * x));
     println!(
         "  balance  CM within {:.1} cm of the vertical through the wrist; mean CM x {} before GHJF, {} after",
         100.0 * a.max_cm_horizontal_m(),
-        cm(&b["mean_cm_x_ip_to_ghjf_m"]),
-        cm(&b["mean_cm_x_ghjf_to_fp_m"])
+        cm(b.mean_cm_x_ip_to_ghjf_m),
+        cm(b.mean_cm_x_ghjf_to_fp_m)
     );
-    if let Some(w) = s["warnings"].as_array() {
-        for w in w {
-            println!("  warning: {}", w.as_str().unwrap_or(""));
-        }
+    for w in &s.warnings {
+        println!("  warning: {w}");
     }
     println!(
         "  wrote {} and {}",
@@ -125,41 +118,38 @@ pub fn print_summary(a: &Analysis, s: &Value, out: &Path) {
 }
 
 /// The peak's band from `--uncertainty`, the sources by their share of its variance, and
-/// the notes (sources off, phases missing in some draws); nothing without it.
-fn print_band(u: &Value) {
-    let Some(draws) = u["draws"].as_u64() else {
-        return;
-    };
-    let p = &u["peak_shoulder_pct_planche"];
-    let nm = &u["peak_shoulder_torque_Nm"];
-    let f = |v: &Value, d: usize| v.as_f64().map_or("-".into(), |x| format!("{x:.d$}"));
+/// the notes (sources off, phases missing in some draws).
+fn print_band(u: &UncertaintySummary) {
+    let (p, nm) = (&u.peak_shoulder_pct_planche, &u.peak_shoulder_torque_Nm);
+    let f = |v: Option<f64>| v.map_or("-".into(), |x| format!("{x:.1}"));
     println!(
-        "  band     peak 90 % band {} to {} % of planche (median {} %; {} to {} N m); {draws} draws, seed {}",
-        f(&p["p05"], 1),
-        f(&p["p95"], 1),
-        f(&p["p50"], 1),
-        f(&nm["p05"], 1),
-        f(&nm["p95"], 1),
-        u["seed"]
+        "  band     peak 90 % band {} to {} % of planche (median {} %; {} to {} N m); {} draws, seed {}",
+        f(p.p05),
+        f(p.p95),
+        f(p.p50),
+        f(nm.p05),
+        f(nm.p95),
+        u.draws,
+        u.seed
     );
-    if let Some(sources) = u["sources"].as_object() {
-        let mut shares: Vec<(&String, f64)> = sources
+    let mut shares: Vec<(&str, f64)> = u
+        .sources
+        .shares()
+        .into_iter()
+        .filter_map(|(k, x)| x.map(|x| (k, x)))
+        .collect();
+    shares.sort_by(|a, b| b.1.total_cmp(&a.1));
+    if !shares.is_empty() {
+        let list: Vec<String> = shares
             .iter()
-            .filter_map(|(k, v)| v["variance_share"].as_f64().map(|x| (k, x)))
+            .map(|(k, x)| format!("{} {:.0} %", k.replace('_', " "), 100.0 * x))
             .collect();
-        shares.sort_by(|a, b| b.1.total_cmp(&a.1));
-        if !shares.is_empty() {
-            let list: Vec<String> = shares
-                .iter()
-                .map(|(k, x)| format!("{} {:.0} %", k.replace('_', " "), 100.0 * x))
-                .collect();
-            println!(
-                "  sources  share of the peak's variance: {}",
-                list.join(", ")
-            );
-        }
+        println!(
+            "  sources  share of the peak's variance: {}",
+            list.join(", ")
+        );
     }
-    for n in u["notes"].as_array().into_iter().flatten() {
-        println!("  note: {}", n.as_str().unwrap_or(""));
+    for n in &u.notes {
+        println!("  note: {n}");
     }
 }

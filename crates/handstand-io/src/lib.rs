@@ -2,6 +2,7 @@
 //! itself lives in the `handstand` crate and does no I/O.
 
 pub mod capacity_toml;
+pub mod columns;
 pub mod csv_table;
 pub mod error;
 pub mod formats;
@@ -10,6 +11,7 @@ pub mod output;
 pub mod plan_toml;
 pub mod read;
 pub mod subject_toml;
+pub mod summary;
 pub mod trial_csv;
 
 pub use error::{Hint, InputError, Unit};
