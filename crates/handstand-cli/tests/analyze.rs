@@ -2,6 +2,7 @@
 
 mod common;
 use common::*;
+use handstand_io::summary::Cutoff;
 
 const REQUIRED_COLUMNS: &str = "time_s, wrist_x_m, wrist_y_m, shoulder_x_m, shoulder_y_m, hip_x_m, hip_y_m, ankle_x_m, ankle_y_m, theta1_deg, theta2_deg, theta3_deg, shoulder_angle_deg, hip_angle_deg, omega1_rad_s, omega2_rad_s, omega3_rad_s, alpha1_rad_s2, alpha2_rad_s2, alpha3_rad_s2, cm_x_m, cm_y_m, cm_angle_deg, F_wrist_x_N, F_wrist_y_N, T_wrist_Nm, F_shoulder_x_N, F_shoulder_y_N, T_shoulder_Nm, F_hip_x_N, F_hip_y_N, T_hip_Nm, T_shoulder_pct_planche, balance_theta1_deg";
 
@@ -25,47 +26,27 @@ fn analyze_writes_every_promised_column_and_key() {
         - 1;
     assert_eq!(rows.len(), input_frames);
     assert!(rows.iter().all(|r| r.len() == header.len()));
-    let s = json(&out.join("summary.json"));
-    for key in [
-        "table",
-        "cutoff_hz",
-        "mirrored",
-        "planche_torque_Nm",
-        "peak_shoulder_pct_planche",
-        "peak_shoulder_at_shoulder_angle_deg",
-        "max_cm_horizontal_m",
-        "warnings",
-    ] {
-        assert!(!s[key].is_null() || key == "cutoff_hz", "missing {key}");
-    }
-    assert_eq!(s["table"], "dempster");
-    assert_eq!(s["cutoff_hz"], 2.0);
-    assert_eq!(s["synthetic"], true);
-    for link in ["arms", "trunk", "legs"] {
-        for k in ["mass_kg", "length_m", "com_m", "inertia_kgm2"] {
-            assert!(s["segments"][link][k].is_number(), "segments.{link}.{k}");
-        }
-    }
-    for e in ["ip", "ghjf", "fp"] {
-        assert!(s["phases"][e]["frame"].is_u64() && s["phases"][e]["time_s"].is_number());
-        for k in [
-            "wrist_angle_deg",
-            "shoulder_angle_deg",
-            "hip_angle_deg",
-            "cm_angle_deg",
-        ] {
-            assert!(s["table1"][e][k].is_number(), "table1.{e}.{k}");
-        }
-    }
-    for k in ["total_time_s", "pct_ip_to_ghjf", "pct_ghjf_to_fp"] {
-        assert!(s["table2"][k].is_number());
-    }
+    // Reading it typed checks that every key is there, with its type.
+    let s = summary(&out.join("summary.json"));
+    assert_eq!(s.table, "dempster");
+    assert_eq!(s.cutoff_hz, Some(Cutoff::Hz(2.0)));
+    assert!(s.synthetic && !s.mirrored);
+    assert_eq!(s.body_mass_kg, 68.0);
+    assert!((s.segments.arms.mass_kg / s.body_mass_kg - 0.1).abs() < 1e-4);
+    assert!(s.phases.ip.unwrap().frame < s.phases.ghjf.unwrap().frame);
+    assert!(s.phases.ghjf.unwrap().frame < s.phases.fp.unwrap().frame);
+    let ghjf = s.table1.ghjf.unwrap();
+    assert!(ghjf.hip_angle_deg < s.table1.ip.unwrap().hip_angle_deg);
     // The example was built with 6 s and 37 % before GHJF: the analysis finds them to a frame
     // or two (1/32 s, 0.6 % of 6 s... the filter's smear of the onsets).
-    assert!((s["table2"]["total_time_s"].as_f64().unwrap() - 6.0).abs() < 0.1);
-    assert!((s["table2"]["pct_ip_to_ghjf"].as_f64().unwrap() - 37.0).abs() < 2.0);
+    assert!((s.table2.total_time_s.unwrap() - 6.0).abs() < 0.1);
+    assert!((s.table2.pct_ip_to_ghjf.unwrap() - 37.0).abs() < 2.0);
+    assert!(
+        (s.table2.pct_ip_to_ghjf.unwrap() + s.table2.pct_ghjf_to_fp.unwrap() - 100.0).abs() < 0.02
+    );
     // Balance in the example: CM within 5 cm of the wrist's vertical.
-    assert!(s["max_cm_horizontal_m"].as_f64().unwrap() < 0.05);
+    assert!(s.max_cm_horizontal_m < 0.05);
+    assert!(s.planche_torque_Nm < 0.0 && s.peak_shoulder_pct_planche > 0.0);
 }
 
 #[test]
@@ -78,11 +59,14 @@ fn quiet_prints_nothing() {
 fn cutoff_none_and_auto_are_reported() {
     let out = scratch("analyze_cutoffs");
     analyze_example(2, &out, &["-q", "--cutoff", "none"]);
-    assert!(json(&out.join("summary.json"))["cutoff_hz"].is_null());
+    assert_eq!(summary(&out.join("summary.json")).cutoff_hz, None);
     analyze_example(2, &out, &["-q", "--cutoff", "auto"]);
-    let c = &json(&out.join("summary.json"))["cutoff_hz"];
+    let Some(Cutoff::PerCoordinate(c)) = summary(&out.join("summary.json")).cutoff_hz else {
+        panic!("no cutoff per coordinate");
+    };
+    assert_eq!(c.len(), 8);
     for k in ["wrist_x", "ankle_y"] {
-        let hz = c[k].as_f64().unwrap();
+        let hz = c[k];
         assert!(hz > 0.3 && hz < 13.0, "{k}: {hz}");
     }
 }
@@ -137,20 +121,12 @@ fn mirrored_film_is_detected_and_gives_the_same_torques() {
     ]);
     analyze_example(1, &dir.join("d"), &["-q"]);
     let (m, d) = (
-        json(&dir.join("m/summary.json")),
-        json(&dir.join("d/summary.json")),
+        summary(&dir.join("m/summary.json")),
+        summary(&dir.join("d/summary.json")),
     );
-    assert_eq!(m["mirrored"], true);
-    assert_eq!(d["mirrored"], false);
-    assert_eq!(
-        m["peak_shoulder_pct_planche"],
-        d["peak_shoulder_pct_planche"]
-    );
-    assert!(m["warnings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .any(|w| w.as_str().unwrap().contains("mirrored")));
+    assert!(m.mirrored && !d.mirrored);
+    assert_eq!(m.peak_shoulder_pct_planche, d.peak_shoulder_pct_planche);
+    assert!(m.warnings.iter().any(|w| w.contains("mirrored")));
 }
 
 #[test]
@@ -184,14 +160,11 @@ fn frame_rate_and_units_options() {
     ]);
     analyze_example(1, &dir.join("m"), &["-q"]);
     let (a, b) = (
-        json(&dir.join("mm/summary.json")),
-        json(&dir.join("m/summary.json")),
+        summary(&dir.join("mm/summary.json")),
+        summary(&dir.join("m/summary.json")),
     );
-    assert_eq!(a["phases"], b["phases"]);
-    let (pa, pb) = (
-        a["peak_shoulder_pct_planche"].as_f64().unwrap(),
-        b["peak_shoulder_pct_planche"].as_f64().unwrap(),
-    );
+    assert_eq!(a.phases, b.phases);
+    let (pa, pb) = (a.peak_shoulder_pct_planche, b.peak_shoulder_pct_planche);
     assert!((pa - pb).abs() < 0.05, "{pa} vs {pb}");
 }
 
@@ -217,13 +190,7 @@ fn short_gaps_are_filled_and_reported() {
         s(&dir),
         "-q",
     ]);
-    let s = json(&dir.join("summary.json"));
-    let gaps: Vec<String> = s["filled_gaps"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|g| g.as_str().unwrap().to_string())
-        .collect();
+    let gaps = summary(&dir.join("summary.json")).filled_gaps;
     assert_eq!(gaps.len(), 2, "{gaps:?}");
     assert!(
         gaps[0].starts_with("shoulder_x: 3 frame(s)") && gaps[0].contains("line 41"),
@@ -252,7 +219,7 @@ fn swapped_markers_are_warned_about() {
         s(&dir),
     ]);
     assert!(stdout.contains("swapped markers"), "{stdout}");
-    let w = json(&dir.join("summary.json"))["warnings"].to_string();
+    let w = summary(&dir.join("summary.json")).warnings.join("\n");
     // The hip-to-ankle distance is the same either way round; the trunk, shoulder to "hip",
     // jumps in frame 99 (line 101, the header being line 1).
     assert!(

@@ -218,20 +218,24 @@ fn no_movement_gives_loads_and_no_phases() {
         printed.contains("phases   IP not found   GHJF not found   FP not found"),
         "{printed}"
     );
-    let summary = common::json(&out.join("summary.json"));
-    for event in ["ip", "ghjf", "fp"] {
-        assert!(summary["phases"][event].is_null(), "{event}");
-        assert!(summary["table1"][event].is_null(), "{event}");
+    let summary = common::summary(&out.join("summary.json"));
+    assert_eq!(summary.phases, Default::default());
+    assert_eq!(summary.table1, Default::default());
+    assert_eq!(summary.table2.total_time_s, None);
+    for why in [
+        &summary.phases_not_found.ip,
+        &summary.phases_not_found.ghjf,
+        &summary.phases_not_found.fp,
+    ] {
+        assert!(
+            why.as_deref().unwrap().starts_with("no movement"),
+            "{why:?}"
+        );
     }
-    assert!(summary["table2"]["total_time_s"].is_null());
-    assert!(summary["phases_not_found"]["ip"]
-        .as_str()
-        .unwrap()
-        .starts_with("no movement"));
-    assert!(summary["warnings"].as_array().unwrap().iter().any(|w| w
-        .as_str()
-        .unwrap()
-        .starts_with("IP, FP, GHJF not found: no movement")));
+    assert!(summary
+        .warnings
+        .iter()
+        .any(|w| w.starts_with("IP, FP, GHJF not found: no movement")));
     // The shoulder holds the trunk and legs: its torque is their moment of gravity about it.
     let (h, rows) = common::csv(&out.join("timeseries.csv"));
     let col = h.iter().position(|c| c == "T_shoulder_Nm").unwrap();

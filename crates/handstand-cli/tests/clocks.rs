@@ -4,7 +4,8 @@
 
 mod common;
 
-use common::{example, fails, json, ok, repo, s, scratch};
+use common::{example, fails, ok, repo, s, scratch, summary};
+use handstand_io::summary::Summary;
 use std::path::{Path, PathBuf};
 
 /// The data rows of a handstand CSV (comments dropped), split into cells.
@@ -31,7 +32,7 @@ fn write(dir: &Path, header: &str, rows: &[Vec<String>]) -> PathBuf {
     path
 }
 
-fn analyze(trial: &Path, out: &Path) -> serde_json::Value {
+fn analyze(trial: &Path, out: &Path) -> Summary {
     ok(&[
         "analyze",
         s(trial),
@@ -41,20 +42,15 @@ fn analyze(trial: &Path, out: &Path) -> serde_json::Value {
         s(out),
         "--quiet",
     ]);
-    json(&out.join("summary.json"))
+    summary(&out.join("summary.json"))
 }
 
-fn peak(summary: &serde_json::Value) -> f64 {
-    summary["peak_shoulder_pct_planche"].as_f64().unwrap()
+fn peak(summary: &Summary) -> f64 {
+    summary.peak_shoulder_pct_planche
 }
 
-fn notes(summary: &serde_json::Value) -> Vec<String> {
-    summary["input_notes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|n| n.as_str().unwrap().to_string())
-        .collect()
+fn notes(summary: &Summary) -> Vec<String> {
+    summary.input_notes.clone()
 }
 
 #[test]
@@ -123,7 +119,7 @@ fn times_in_milliseconds_are_refused_or_read_from_a_time_ms_column() {
     let renamed = write(&dir, &header.replacen("time", "time_ms", 1), &in_ms);
     let got = analyze(&renamed, &dir.join("out"));
     assert_eq!(peak(&got), peak(&reference));
-    assert_eq!(got["phases"], reference["phases"]);
+    assert_eq!(got.phases, reference.phases);
 }
 
 #[test]
@@ -142,9 +138,9 @@ fn dropped_rows_become_gaps_at_their_times() {
         "{:?}",
         notes(&got)
     );
-    assert_eq!(got["frames"], 225);
-    assert_eq!(got["phases"]["fp"]["time_s"], 6.5);
-    let gaps = got["filled_gaps"].as_array().unwrap();
+    assert_eq!(got.frames, 225);
+    assert_eq!(got.phases.fp.unwrap().time_s, 6.5);
+    let gaps = &got.filled_gaps;
     assert_eq!(gaps.len(), 8, "{gaps:?}");
     assert_eq!(
         gaps[0],

@@ -5,6 +5,7 @@
 
 mod common;
 use common::*;
+use handstand_io::summary::Summary;
 use std::path::{Path, PathBuf};
 
 fn giant() -> PathBuf {
@@ -26,20 +27,20 @@ fn press() -> (Vec<f64>, Vec<[(f64, f64); 4]>) {
     )
 }
 
-fn summary_of(args: &[&str], name: &str) -> serde_json::Value {
+fn summary_of(args: &[&str], name: &str) -> Summary {
     let out = scratch(name);
     let subject = example("subject2.toml");
     let mut a = vec!["analyze"];
     a.extend_from_slice(args);
     a.extend(["--subject", s(&subject), "--out", s(&out), "-q"]);
     ok(&a);
-    json(&out.join("summary.json"))
+    summary(&out.join("summary.json"))
 }
 
 /// subject2 analysed from its CSV, once for all the tests here (which run in parallel and
 /// would otherwise replace one another's reference folder while reading it).
-fn reference() -> serde_json::Value {
-    static REFERENCE: std::sync::OnceLock<serde_json::Value> = std::sync::OnceLock::new();
+fn reference() -> Summary {
+    static REFERENCE: std::sync::OnceLock<Summary> = std::sync::OnceLock::new();
     REFERENCE
         .get_or_init(|| summary_of(&[s(&example("subject2.csv"))], "formats_reference"))
         .clone()
@@ -47,18 +48,23 @@ fn reference() -> serde_json::Value {
 
 /// The same press from another reader agrees with the CSV: phases to a frame, peak torque
 /// and table values to the precision the format carries.
-fn agrees(got: &serde_json::Value, tolerance_pct: f64) {
+fn agrees(got: &Summary, tolerance_pct: f64) {
     let want = reference();
-    assert_eq!(got["phases"], want["phases"], "phases");
+    assert_eq!(got.phases, want.phases, "phases");
     let (a, b) = (
-        got["peak_shoulder_pct_planche"].as_f64().unwrap(),
-        want["peak_shoulder_pct_planche"].as_f64().unwrap(),
+        got.peak_shoulder_pct_planche,
+        want.peak_shoulder_pct_planche,
     );
     assert!((a - b).abs() <= tolerance_pct, "peak {a} vs {b}");
-    for e in ["ip", "ghjf", "fp"] {
+    let (g, w) = (&got.table1, &want.table1);
+    for (e, a, b) in [
+        ("ip", &g.ip, &w.ip),
+        ("ghjf", &g.ghjf, &w.ghjf),
+        ("fp", &g.fp, &w.fp),
+    ] {
         let (a, b) = (
-            got["table1"][e]["hip_angle_deg"].as_f64().unwrap(),
-            want["table1"][e]["hip_angle_deg"].as_f64().unwrap(),
+            a.as_ref().unwrap().hip_angle_deg,
+            b.as_ref().unwrap().hip_angle_deg,
         );
         assert!((a - b).abs() < 0.1, "{e} hip {a} vs {b}");
     }
@@ -91,11 +97,11 @@ fn opensim_trc_in_millimetres_in_3d() {
     let got = summary_of(&[s(&f)], "fmt_trc_out");
     agrees(&got, 0.01);
     assert!(
-        got["input_notes"]
-            .to_string()
-            .contains("plane chosen automatically: x-y"),
-        "{}",
-        got["input_notes"]
+        got.input_notes
+            .iter()
+            .any(|n| n.contains("plane chosen automatically: x-y")),
+        "{:?}",
+        got.input_notes
     );
 }
 
@@ -354,9 +360,9 @@ fn real_giant_swing_end_to_end() {
         "6",
         "-q",
     ]);
-    let sm = json(&out.join("summary.json"));
+    let sm = summary(&out.join("summary.json"));
     assert!(
-        sm["input_notes"].to_string().contains("x-z"),
+        sm.input_notes.iter().any(|n| n.contains("x-z")),
         "the swing is in the x-z plane"
     );
     let (t, f, y) = bar_force(&out);
@@ -413,14 +419,11 @@ fn many_trials_at_once_with_a_table() {
     );
     for (n, r) in rows.iter().enumerate() {
         assert_eq!(r[1], format!("subject{}", n + 1));
-        let s = json(&out.join(&r[1]).join("summary.json"));
+        let s = summary(&out.join(&r[1]).join("summary.json"));
         let c = h.iter().position(|x| x == "total_time_s").unwrap();
+        assert_eq!(r[c].parse::<f64>().ok(), s.table2.total_time_s);
         assert_eq!(
-            r[c].parse::<f64>().unwrap(),
-            s["table2"]["total_time_s"].as_f64().unwrap()
-        );
-        assert_eq!(
-            s["subject"].as_str().unwrap(),
+            s.subject.unwrap(),
             format!("subject{} (synthetic)", n + 1),
             "each trial's own subject file"
         );

@@ -9,8 +9,8 @@
 
 mod common;
 
-use common::{csv, json, repo, scratch, text};
-use serde_json::{json as j, Value};
+use common::{csv, repo, scratch, summary, text};
+use handstand_io::summary::{ByEvent, NotFound, PhaseEvent, Summary, Table2};
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::path::{Path, PathBuf};
@@ -43,14 +43,14 @@ fn analyze_run(out: &Path, trial: &str, subject: &str, extra: &[&str]) -> Output
 }
 
 /// Analyses a trial expecting success: its summary.json and what it printed.
-fn analyze(out: &Path, trial: &str, subject: &str, extra: &[&str]) -> (Value, String) {
+fn analyze(out: &Path, trial: &str, subject: &str, extra: &[&str]) -> (Summary, String) {
     let o = analyze_run(out, trial, subject, extra);
     let (stdout, stderr) = text(&o);
     assert!(
         o.status.success(),
         "analyze {trial} {extra:?} failed: {stderr}"
     );
-    (json(&out.join("summary.json")), stdout)
+    (summary(&out.join("summary.json")), stdout)
 }
 
 /// A corpus trial (a file, or an OpenPose folder) and the subject beside it, `NAME.toml`.
@@ -67,7 +67,7 @@ fn analyze_messy_run(out: &Path, name: &str, extra: &[&str]) -> Output {
 
 /// Analyses a corpus trial with its subject, expecting success: its summary.json and what it
 /// printed.
-fn analyze_messy(out: &Path, name: &str, extra: &[&str]) -> (Value, String) {
+fn analyze_messy(out: &Path, name: &str, extra: &[&str]) -> (Summary, String) {
     let (trial, subject) = corpus(name);
     analyze(out, &trial, &subject, extra)
 }
@@ -87,14 +87,31 @@ fn refused(o: Output) -> String {
 }
 
 /// examples/subject1.csv with examples/subject1.toml, analysed once: the clean answer.
-fn subject1() -> &'static (Value, PathBuf) {
-    static REFERENCE: OnceLock<(Value, PathBuf)> = OnceLock::new();
+fn subject1() -> &'static (Summary, PathBuf) {
+    static REFERENCE: OnceLock<(Summary, PathBuf)> = OnceLock::new();
     REFERENCE.get_or_init(|| {
         let out = scratch("messy_subject1");
         let (summary, _) = analyze(&out, SUBJECT1_CSV, SUBJECT1_TOML, &[]);
         (summary, out)
     })
 }
+
+/// A phase event found at `frame`, `time_s`.
+fn at(frame: usize, time_s: f64) -> Option<PhaseEvent> {
+    Some(PhaseEvent { frame, time_s })
+}
+
+/// A reason an event was not found.
+fn why(reason: &str) -> Option<String> {
+    Some(reason.to_string())
+}
+
+/// Table 2 of a trial where an event it needs is missing.
+const NO_TABLE2: Table2 = Table2 {
+    pct_ghjf_to_fp: None,
+    pct_ip_to_ghjf: None,
+    total_time_s: None,
+};
 
 /// A numeric column of OUT/timeseries.csv, one value per frame.
 fn column(out: &Path, name: &str) -> Vec<f64> {
@@ -128,19 +145,22 @@ const PEAK_TOLERANCE_PCT: f64 = 1.0;
 /// The clean answer: the shoulder peak within [`PEAK_TOLERANCE_PCT`] of the reference's and
 /// each phase time within one frame (`frame_s`) of the reference's; summary.json rounds times
 /// to 10 µs, hence the 1e-5 s slack.
-fn assert_clean_answer(what: &str, got: &Value, reference: &Value, frame_s: f64) {
-    let peak = |s: &Value| s["peak_shoulder_pct_planche"].as_f64().unwrap();
+fn assert_clean_answer(what: &str, got: &Summary, reference: &Summary, frame_s: f64) {
+    let peak = |s: &Summary| s.peak_shoulder_pct_planche;
     assert!(
         (peak(got) - peak(reference)).abs() <= PEAK_TOLERANCE_PCT,
         "{what}: shoulder peak {} % of planche, the clean answer {} %",
         peak(got),
         peak(reference)
     );
-    for e in ["ip", "ghjf", "fp"] {
-        let t = |s: &Value| {
-            s["phases"][e]["time_s"]
-                .as_f64()
-                .unwrap_or_else(|| panic!("{what}: {e} not found: {}", s["phases"]))
+    type Event = fn(&ByEvent<Option<PhaseEvent>>) -> &Option<PhaseEvent>;
+    let events: [(&str, Event); 3] = [("ip", |p| &p.ip), ("ghjf", |p| &p.ghjf), ("fp", |p| &p.fp)];
+    for (e, event) in events {
+        let t = |s: &Summary| {
+            event(&s.phases)
+                .as_ref()
+                .unwrap_or_else(|| panic!("{what}: {e} not found: {:?}", s.phases))
+                .time_s
         };
         assert!(
             (t(got) - t(reference)).abs() <= frame_s + 1e-5,
@@ -179,14 +199,14 @@ fn p1_the_unit_given_makes_mm_and_cm_subject1() {
     for unit in ["mm", "cm"] {
         let out = scratch(&format!("messy_{unit}_units"));
         let (s, _) = analyze_messy(&out, &format!("{unit}.csv"), &["--units", unit]);
-        let torque = |s: &Value| s["peak_shoulder_torque_Nm"].as_f64().unwrap();
+        let torque = |s: &Summary| s.peak_shoulder_torque_Nm;
         assert!(
             (torque(&s) - torque(reference)).abs() <= 0.01,
             "{unit}: {} N m",
             torque(&s)
         );
-        assert_eq!(s["phases"], reference["phases"], "{unit}");
-        assert_eq!(s["segments"], reference["segments"], "{unit}");
+        assert_eq!(s.phases, reference.phases, "{unit}");
+        assert_eq!(s.segments, reference.segments, "{unit}");
     }
 }
 
@@ -234,13 +254,13 @@ fn p1_subject_lengths_beyond_15_percent_warn_naming_both() {
         "the subject's trunk.length_m is 0.424 m but the trial's trunk link is 0.530 m (median over the frames), -20 %: the model uses the subject's",
         "the subject's legs.length_m is 1.104 m but the trial's legs link is 0.920 m (median over the frames), +20 %: the model uses the subject's",
     ];
-    assert_eq!(s["warnings"], j!(expected));
+    assert_eq!(s.warnings, expected);
     for w in expected {
         assert!(stdout.contains(&format!("  warning: {w}\n")), "{stdout}");
     }
-    assert_eq!(s["segments"]["arms"]["length_m"], 0.7205);
-    assert_eq!(s["segments"]["trunk"]["length_m"], 0.4243);
-    assert_eq!(s["segments"]["legs"]["length_m"], 1.104);
+    assert_eq!(s.segments.arms.length_m, 0.7205);
+    assert_eq!(s.segments.trunk.length_m, 0.4243);
+    assert_eq!(s.segments.legs.length_m, 1.104);
 }
 
 /// 1.1 / 0.9 / 1.1 x the digitized medians, within 15 %: the subject's lengths are used
@@ -249,11 +269,11 @@ fn p1_subject_lengths_beyond_15_percent_warn_naming_both() {
 fn p1_subject_lengths_within_15_percent_do_not_warn() {
     let out = scratch("messy_lengths_within");
     let (s, stdout) = analyze(&out, SUBJECT1_CSV, &messy("lengths_within.toml"), &[]);
-    assert_eq!(s["warnings"], j!([]));
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
     assert!(!stdout.contains("warning"), "{stdout}");
-    assert_eq!(s["segments"]["arms"]["length_m"], 0.6604);
-    assert_eq!(s["segments"]["trunk"]["length_m"], 0.4773);
-    assert_eq!(s["segments"]["legs"]["length_m"], 1.012);
+    assert_eq!(s.segments.arms.length_m, 0.6604);
+    assert_eq!(s.segments.trunk.length_m, 0.4773);
+    assert_eq!(s.segments.legs.length_m, 1.012);
 }
 
 #[test]
@@ -277,8 +297,8 @@ fn p2_a_32_fps_clock_rounded_to_10_ms_is_rebuilt() {
     let (reference, reference_out) = subject1();
     let out = scratch("messy_rounded_32");
     let (s, _) = analyze_messy(&out, "rounded_32fps_10ms.csv", &[]);
-    assert_eq!(s["input_notes"], j!(["clock: the times are a uniform 32.0000 frames/s clock rounded to 0.01 s (steps of 0.0300-0.0400 s); rebuilt as t = 0 s + frame / 32.0000 (times moved by up to 5.00 ms)"]));
-    assert_eq!(s["sample_rate_hz"], 32.0);
+    assert_eq!(s.input_notes, ["clock: the times are a uniform 32.0000 frames/s clock rounded to 0.01 s (steps of 0.0300-0.0400 s); rebuilt as t = 0 s + frame / 32.0000 (times moved by up to 5.00 ms)"]);
+    assert_eq!(s.sample_rate_hz, 32.0);
     assert_eq!(column(&out, "time_s"), column(reference_out, "time_s"));
     assert_clean_answer("rounded 32 fps", &s, reference, FRAME_32);
 }
@@ -291,14 +311,14 @@ fn p2_a_240_fps_clock_rounded_to_1_ms_is_rebuilt() {
     let (reference, _) = subject1();
     let exact_out = scratch("messy_exact_240");
     let (exact, _) = analyze_messy(&exact_out, "exact_240fps.csv", &[]);
-    assert_eq!(exact["input_notes"], j!([]));
-    assert_eq!(exact["frames"], 1681);
+    assert!(exact.input_notes.is_empty(), "{:?}", exact.input_notes);
+    assert_eq!(exact.frames, 1681);
     assert_clean_answer("exact 240 fps", &exact, reference, FRAME_32);
 
     let out = scratch("messy_rounded_240");
     let (s, _) = analyze_messy(&out, "rounded_240fps_1ms.csv", &[]);
-    assert_eq!(s["input_notes"], j!(["clock: the times are a uniform 240.0000 frames/s clock rounded to 0.001 s (steps of 0.0040-0.0050 s); rebuilt as t = 0 s + frame / 240.0000 (times moved by up to 0.50 ms)"]));
-    assert_eq!(s["sample_rate_hz"], 240.0);
+    assert_eq!(s.input_notes, ["clock: the times are a uniform 240.0000 frames/s clock rounded to 0.001 s (steps of 0.0040-0.0050 s); rebuilt as t = 0 s + frame / 240.0000 (times moved by up to 0.50 ms)"]);
+    assert_eq!(s.sample_rate_hz, 240.0);
     assert_eq!(column(&out, "time_s"), column(&exact_out, "time_s"));
     assert_clean_answer("rounded 240 fps", &s, &exact, 1.0 / 240.0);
 }
@@ -310,8 +330,8 @@ fn p2_a_really_irregular_clock_is_resampled() {
     let (reference, _) = subject1();
     let out = scratch("messy_jittered");
     let (s, _) = analyze_messy(&out, "jittered_clock.csv", &[]);
-    assert_eq!(s["input_notes"], j!(["clock: the time steps vary from 0.0250 s to 0.0369 s, more than rounding explains; the trial is resampled onto a uniform clock of as many frames (natural cubic spline) after gaps are filled"]));
-    assert_eq!(s["frames"], 228);
+    assert_eq!(s.input_notes, ["clock: the time steps vary from 0.0250 s to 0.0369 s, more than rounding explains; the trial is resampled onto a uniform clock of as many frames (natural cubic spline) after gaps are filled"]);
+    assert_eq!(s.frames, 228);
     let t = column(&out, "time_s");
     let step = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     assert!(
@@ -333,33 +353,41 @@ fn p3_half_a_press_gets_loads_and_ip() {
     let (s, stdout) = analyze_messy(&out, "half_press.csv", &[]);
     assert_loads_every_frame(&out, 88);
     assert_eq!(
-        s["phases"],
-        j!({"ip": {"frame": 16, "time_s": 0.5}, "ghjf": null, "fp": null})
+        s.phases,
+        ByEvent {
+            ip: at(16, 0.5),
+            ghjf: None,
+            fp: None
+        }
     );
     let fp = "the trial ends in the middle of the movement (trunk and legs at 0.88 rad/s, 58 % of their peak, at 2.719 s): no rest after it";
     let ghjf = "the smallest hip angle from 0.500 s to 2.719 s, 38° at 2.719 s, is not a turning point: the hip angle is 88° at the start of that range and 38° at its end (the trial may stop or start at the deepest pike)";
-    assert_eq!(s["phases_not_found"], j!({"fp": fp, "ghjf": ghjf}));
     assert_eq!(
-        s["warnings"],
-        j!([
+        s.phases_not_found,
+        NotFound {
+            fp: why(fp),
+            ghjf: why(ghjf),
+            ip: None
+        }
+    );
+    assert_eq!(
+        s.warnings,
+        [
             format!("FP not found: {fp}"),
             format!("GHJF not found: {ghjf}")
-        ])
+        ]
     );
     assert!(
         stdout.contains(&format!("  warning: FP not found: {fp}\n")),
         "{stdout}"
     );
-    assert_eq!(s["table1"]["ip"], reference["table1"]["ip"]);
-    assert_eq!(s["table1"]["ghjf"], Value::Null);
-    assert_eq!(s["table1"]["fp"], Value::Null);
+    assert_eq!(s.table1.ip, reference.table1.ip);
+    assert_eq!(s.table1.ghjf, None);
+    assert_eq!(s.table1.fp, None);
+    assert_eq!(s.table2, NO_TABLE2);
     assert_eq!(
-        s["table2"],
-        j!({"total_time_s": null, "pct_ip_to_ghjf": null, "pct_ghjf_to_fp": null})
-    );
-    assert_eq!(
-        s["peak_shoulder_pct_planche"],
-        reference["peak_shoulder_pct_planche"]
+        s.peak_shoulder_pct_planche,
+        reference.peak_shoulder_pct_planche
     );
 }
 
@@ -370,22 +398,32 @@ fn p3_a_partial_phase_override_is_used_with_the_rest_detected() {
     let out = scratch("messy_half_press_fp");
     let (s, _) = analyze_messy(&out, "half_press.csv", &["--fp-time", "2.7"]);
     assert_eq!(
-        s["phases"],
-        j!({"ip": {"frame": 16, "time_s": 0.5}, "ghjf": null, "fp": {"frame": 86, "time_s": 2.6875}})
+        s.phases,
+        ByEvent {
+            ip: at(16, 0.5),
+            ghjf: None,
+            fp: at(86, 2.6875)
+        }
     );
     assert_eq!(
-        s["phases_not_found"],
-        j!({"ghjf": "the smallest hip angle from 0.500 s to 2.688 s, 38° at 2.688 s, is not a turning point: the hip angle is 88° at the start of that range and 38° at its end (the trial may stop or start at the deepest pike)"})
+        s.phases_not_found,
+        NotFound {
+            ghjf: why("the smallest hip angle from 0.500 s to 2.688 s, 38° at 2.688 s, is not a turning point: the hip angle is 88° at the start of that range and 38° at its end (the trial may stop or start at the deepest pike)"),
+            ..Default::default()
+        }
     );
     let hip_at_fp = column(&out, "hip_angle_deg")[86];
-    let table_hip = s["table1"]["fp"]["hip_angle_deg"].as_f64().unwrap();
+    let table_hip = s.table1.fp.as_ref().unwrap().hip_angle_deg;
     assert!(
         (table_hip - hip_at_fp).abs() < 1e-3,
         "{table_hip} vs {hip_at_fp}"
     );
     assert_eq!(
-        s["table2"],
-        j!({"total_time_s": 2.1875, "pct_ip_to_ghjf": null, "pct_ghjf_to_fp": null})
+        s.table2,
+        Table2 {
+            total_time_s: Some(2.1875),
+            ..NO_TABLE2
+        }
     );
 }
 
@@ -398,46 +436,50 @@ fn p3_the_second_half_gets_loads_and_fp() {
     let (s, _) = analyze_messy(&out, "second_half.csv", &[]);
     assert_loads_every_frame(&out, 138);
     assert_eq!(
-        s["phases"],
-        j!({"ip": null, "ghjf": null, "fp": {"frame": 121, "time_s": 6.5}})
+        s.phases,
+        ByEvent {
+            ip: None,
+            ghjf: None,
+            fp: at(121, 6.5)
+        }
     );
     let ip = "the trial starts in the middle of the movement (trunk and legs at 0.62 rad/s, 53 % of their peak, at 2.719 s): no rest before it";
     let ghjf = "the smallest hip angle from 2.719 s to 6.500 s, 38° at 2.719 s, is not a turning point: the hip angle is 38° at the start of that range and 178° at its end (the trial may stop or start at the deepest pike)";
-    assert_eq!(s["phases_not_found"], j!({"ip": ip, "ghjf": ghjf}));
     assert_eq!(
-        s["warnings"],
-        j!([
+        s.phases_not_found,
+        NotFound {
+            ip: why(ip),
+            ghjf: why(ghjf),
+            fp: None
+        }
+    );
+    assert_eq!(
+        s.warnings,
+        [
             format!("IP not found: {ip}"),
             format!("GHJF not found: {ghjf}")
-        ])
+        ]
     );
-    assert_eq!(s["table1"]["fp"], reference["table1"]["fp"]);
-    assert_eq!(s["table1"]["ip"], Value::Null);
-    assert_eq!(s["table1"]["ghjf"], Value::Null);
-    assert_eq!(
-        s["table2"],
-        j!({"total_time_s": null, "pct_ip_to_ghjf": null, "pct_ghjf_to_fp": null})
-    );
+    assert_eq!(s.table1.fp, reference.table1.fp);
+    assert_eq!(s.table1.ip, None);
+    assert_eq!(s.table1.ghjf, None);
+    assert_eq!(s.table2, NO_TABLE2);
 }
 
 /// The "not a press" reason the program gives for every phase of a hold or a wobble.
-fn not_a_press(s: &Value, reason: &str) {
-    assert_eq!(s["phases"], j!({"ip": null, "ghjf": null, "fp": null}));
+fn not_a_press(s: &Summary, reason: &str) {
+    assert_eq!(s.phases, ByEvent::default());
     assert_eq!(
-        s["phases_not_found"],
-        j!({"ip": reason, "ghjf": reason, "fp": reason})
+        s.phases_not_found,
+        NotFound {
+            ip: why(reason),
+            ghjf: why(reason),
+            fp: why(reason)
+        }
     );
-    assert_eq!(
-        s["warnings"],
-        j!([format!("IP, FP, GHJF not found: {reason}")])
-    );
-    for e in ["ip", "ghjf", "fp"] {
-        assert_eq!(s["table1"][e], Value::Null, "table1.{e}");
-    }
-    assert_eq!(
-        s["table2"],
-        j!({"total_time_s": null, "pct_ip_to_ghjf": null, "pct_ghjf_to_fp": null})
-    );
+    assert_eq!(s.warnings, [format!("IP, FP, GHJF not found: {reason}")]);
+    assert_eq!(s.table1, ByEvent::default());
+    assert_eq!(s.table2, NO_TABLE2);
 }
 
 /// A handstand hold is not a press, and with the hip bent 3° at most the facing is not
@@ -448,8 +490,8 @@ fn p3_a_hold_is_not_a_press_and_its_facing_is_taken_as_given() {
     let (s, _) = analyze_messy(&out, "hold.csv", &[]);
     assert_loads_every_frame(&out, 161);
     not_a_press(&s, "not a press: over the movement (0.000 s to 5.000 s) the shoulder angle changes by 2° (travelling 10°) and the hip angle by 1° (travelling 8°); a press opens one of them by at least 30°, mostly one way (a hold, a sway or a wobble?)");
-    assert_eq!(s["facing"], "facing not evident (the hip bends at most 3°, less than the 45° that tells flexion from extension): the data are taken as given, facing +x");
-    assert_eq!(s["mirrored"], false);
+    assert_eq!(s.facing, "facing not evident (the hip bends at most 3°, less than the 45° that tells flexion from extension): the data are taken as given, facing +x");
+    assert!(!s.mirrored);
 }
 
 /// A wobble of the chain: loads for every frame, no phases, facing +x from the evidence. With
@@ -462,8 +504,8 @@ fn p3_a_wobble_gets_loads_and_facing_from_the_data() {
     let (s, _) = analyze_messy(&out, "wobble.csv", &["--cutoff", "none"]);
     assert_loads_every_frame(&out, 161);
     not_a_press(&s, "not a press: over the movement (0.000 s to 5.000 s) the shoulder angle changes by 0° (travelling 200°) and the hip angle by 19° (travelling 726°); a press opens one of them by at least 30°, mostly one way (a hold, a sway or a wobble?)");
-    assert_eq!(s["facing"], "facing +x found from the data: the hip is bent 126° with the legs on the +x side of the trunk at 4.781 s (the hip flexes forward only)");
-    assert_eq!(s["mirrored"], false);
+    assert_eq!(s.facing, "facing +x found from the data: the hip is bent 126° with the legs on the +x side of the trunk at 4.781 s (the hip flexes forward only)");
+    assert!(!s.mirrored);
     let t = column(&out, "time_s");
     // (column, offset, amplitude in degrees, frequency in Hz, phase in rad), from the README.
     for (name, offset, amplitude, hz, phase) in [
@@ -497,12 +539,12 @@ fn p3_mirrored_data_by_evidence_or_by_option() {
 
     let out = scratch("messy_mirrored_auto");
     let (s, _) = analyze_messy(&out, "mirrored.csv", &[]);
-    assert_eq!(s["mirrored"], true);
-    assert_eq!(s["facing"], "facing -x found from the data: the hip is bent 143° with the legs on the -x side of the trunk at 2.750 s (the hip flexes forward only)");
-    assert_eq!(s["warnings"], j!(["the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame"]));
+    assert!(s.mirrored);
+    assert_eq!(s.facing, "facing -x found from the data: the hip is bent 143° with the legs on the -x side of the trunk at 2.750 s (the hip flexes forward only)");
+    assert_eq!(s.warnings, ["the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame"]);
     assert_eq!(
-        s["peak_shoulder_pct_planche"],
-        reference["peak_shoulder_pct_planche"]
+        s.peak_shoulder_pct_planche,
+        reference.peak_shoulder_pct_planche
     );
     assert_eq!(
         std::fs::read(out.join("timeseries.csv")).unwrap(),
@@ -511,8 +553,8 @@ fn p3_mirrored_data_by_evidence_or_by_option() {
 
     let out = scratch("messy_mirrored_minus_x");
     let (s, _) = analyze_messy(&out, "mirrored.csv", &["--facing", "-x"]);
-    assert_eq!(s["mirrored"], true);
-    assert_eq!(s["facing"], "facing -x, as given: x was mirrored");
+    assert!(s.mirrored);
+    assert_eq!(s.facing, "facing -x, as given: x was mirrored");
     assert_eq!(
         std::fs::read(out.join("timeseries.csv")).unwrap(),
         subject1_series
@@ -520,8 +562,8 @@ fn p3_mirrored_data_by_evidence_or_by_option() {
 
     let out = scratch("messy_mirrored_plus_x");
     let (s, _) = analyze_messy(&out, "mirrored.csv", &["--facing", "+x"]);
-    assert_eq!(s["mirrored"], false);
-    assert_eq!(s["facing"], "facing +x, as given");
+    assert!(!s.mirrored);
+    assert_eq!(s.facing, "facing +x, as given");
     assert_loads_every_frame(&out, 225);
 }
 
@@ -556,9 +598,9 @@ const OPENPOSE_OPTIONS: [&str; 4] = ["--fps", "32", "--scale", "0.003125"];
 /// An OpenPose analysis whose only gap is `frames` frames from `first` in every coordinate,
 /// on subject1's clock, within `KEYPOINT_TOLERANCE_M` of subject1, with its answer.
 fn assert_keypoints_are_subject1(
-    s: &serde_json::Value,
+    s: &Summary,
     out: &Path,
-    reference: &serde_json::Value,
+    reference: &Summary,
     reference_out: &Path,
     frames: usize,
     first: usize,
@@ -571,7 +613,7 @@ fn assert_keypoints_are_subject1(
             })
         })
         .collect();
-    assert_eq!(s["filled_gaps"], j!(gaps));
+    assert_eq!(s.filled_gaps, gaps);
     assert_eq!(column(out, "time_s"), column(reference_out, "time_s"));
     let worst = worst_departure_from_subject1(out);
     assert!(worst < KEYPOINT_TOLERANCE_M, "off subject1 by {worst} m");
@@ -585,13 +627,13 @@ fn p4_openpose_tracking_keeps_the_gymnast_past_a_coach() {
     let (reference, reference_out) = subject1();
     let out = scratch("messy_openpose_coach");
     let (s, _) = analyze_messy(&out, "openpose_coach", &OPENPOSE_OPTIONS);
-    let notes = s["input_notes"].as_array().unwrap();
+    let notes = &s.input_notes;
     for note in [
         "222 frame(s) show more than one person; followed the largest person of frame 0, then tracked by position and segment lengths",
         "the followed person is missing in 3 of 225 frames (100-102): gaps, filled up to the longest gap allowed, or refused",
         "in 3 of them (100-102) other people were detected and rejected: not where the followed person could be, not of its size, or continuing another person's track",
     ] {
-        assert!(notes.contains(&j!(note)), "{note} not in {notes:?}");
+        assert!(notes.iter().any(|n| n == note), "{note} not in {notes:?}");
     }
     assert_keypoints_are_subject1(&s, &out, reference, reference_out, 3, 100);
 }
@@ -603,13 +645,13 @@ fn p4_openpose_missing_files_are_gaps_not_a_shift_of_time() {
     let (reference, reference_out) = subject1();
     let out = scratch("messy_openpose_missing");
     let (s, _) = analyze_messy(&out, "openpose_missing_files", &OPENPOSE_OPTIONS);
-    let notes = s["input_notes"].as_array().unwrap();
+    let notes = &s.input_notes;
     for note in [
         "OpenPose BODY_25 keypoints from 223 frame files at 32 frames/s, confidence threshold 0.3",
         "frame numbers 0 to 224 from the file names: time = (number - 0) / fps",
         "2 frame file(s) missing (frames 60-61): gaps at their times",
     ] {
-        assert!(notes.contains(&j!(note)), "{note} not in {notes:?}");
+        assert!(notes.iter().any(|n| n == note), "{note} not in {notes:?}");
     }
     assert_keypoints_are_subject1(&s, &out, reference, reference_out, 2, 60);
     assert_eq!(column(&out, "time_s")[224], 7.0);
@@ -628,8 +670,8 @@ const LENGTH_JUMPS: [&str; 2] = [
 fn p5_a_lost_decimal_point_without_hampel_is_flagged() {
     let out = scratch("messy_lost_decimal");
     let (s, _) = analyze_messy(&out, "lost_decimal.csv", &[]);
-    assert_eq!(s["warnings"], j!(LENGTH_JUMPS));
-    assert_eq!(s["filled_gaps"], j!([]));
+    assert_eq!(s.warnings, LENGTH_JUMPS);
+    assert!(s.filled_gaps.is_empty(), "{:?}", s.filled_gaps);
 }
 
 /// `--hampel 5,3` applies to handstand CSV: the cell is removed (named by its line), filled,
@@ -639,25 +681,25 @@ fn p5_hampel_removes_a_lost_decimal_point_in_a_csv() {
     let (reference, _) = subject1();
     let out = scratch("messy_lost_decimal_hampel");
     let (s, _) = analyze_messy(&out, "lost_decimal.csv", &["--hampel", "5,3"]);
-    let has = |key: &str, item: &str| s[key].as_array().unwrap().contains(&j!(item));
+    let has = |list: &[String], item: &str| list.iter().any(|x| x == item);
     assert!(
         has(
-            "filled_gaps",
+            &s.filled_gaps,
             "hip_y: 1 frame(s) from frame 96 (line 100) filled by interpolation"
         ),
-        "{}",
-        s["filled_gaps"]
+        "{:?}",
+        s.filled_gaps
     );
     assert!(
         has(
-            "input_notes",
+            &s.input_notes,
             "hip_y: 3 outlier(s) removed by the Hampel filter (line 100, line 199, line 201)"
         ),
-        "{}",
-        s["input_notes"]
+        "{:?}",
+        s.input_notes
     );
     for jump in LENGTH_JUMPS {
-        assert!(!has("warnings", jump), "{}", s["warnings"]);
+        assert!(!has(&s.warnings, jump), "{:?}", s.warnings);
     }
     assert_clean_answer("lost decimal with --hampel", &s, reference, FRAME_32);
 }
@@ -681,7 +723,7 @@ fn p5_scale_and_calibration_apply_to_a_csv() {
     ] {
         let out = scratch(&format!("messy_{file}_scaled"));
         let (s, _) = analyze_messy(&out, &format!("{file}.csv"), option);
-        assert_eq!(s["input_notes"], j!([note]), "{file}");
+        assert_eq!(s.input_notes, [note], "{file}");
         assert_clean_answer(file, &s, reference, FRAME_32);
     }
 }
@@ -720,8 +762,8 @@ fn p6_a_european_csv_reads_like_subject1() {
     let (reference, reference_out) = subject1();
     let out = scratch("messy_european");
     let (mut s, _) = analyze_messy(&out, "european.csv", &[]);
-    assert_eq!(s["input"], "tests/data/messy/european.csv");
-    s["input"] = reference["input"].clone();
+    assert_eq!(s.input, "tests/data/messy/european.csv");
+    s.input = reference.input.clone();
     assert_eq!(&s, reference);
     assert_eq!(
         std::fs::read(out.join("timeseries.csv")).unwrap(),
@@ -780,9 +822,9 @@ fn p7_a_negative_hip_reduction_parses() {
         stdout.contains("\n  hip +10 deg at GHJF: peak "),
         "{stdout}"
     );
-    let variants = &json(&out.join("summary.json"))["hip_variants"];
-    assert_eq!(variants[0]["reduction_deg"], -10.0);
-    assert_eq!(variants[0]["folder"], "hip_plus_10");
+    let variants = summary(&out.join("summary.json")).hip_variants.unwrap();
+    assert_eq!(variants[0].reduction_deg, -10.0);
+    assert_eq!(variants[0].folder, "hip_plus_10");
     assert!(out.join("hip_plus_10/summary.json").is_file());
 
     let e = refused(simulate_run(
@@ -849,7 +891,7 @@ fn p8_a_successful_run_leaves_no_stale_outputs() {
     std::fs::write(out.join("notes.txt"), "the user's\n").unwrap();
 
     let (s, _) = analyze_messy(&out, "european.csv", &[]);
-    assert_eq!(s["input"], "tests/data/messy/european.csv");
+    assert_eq!(s.input, "tests/data/messy/european.csv");
     assert!(!out.join("angles.sto").exists());
     assert!(!out.join("loads.sto").exists());
     assert!(out.join("timeseries.csv").is_file());

@@ -135,9 +135,7 @@ fn effort_of(out: &Path) -> f64 {
         col("T_shoulder_Nm"),
         col("T_hip_Nm"),
     );
-    let planche = json(&out.join("summary.json"))["planche_torque_Nm"]
-        .as_f64()
-        .unwrap();
+    let planche = summary(&out.join("summary.json")).planche_torque_Nm;
     let f: Vec<f64> = (0..t.len())
         .map(|k| (tw[k].powi(2) + ts[k].powi(2) + th[k].powi(2)) / planche.powi(2))
         .collect();
@@ -149,20 +147,20 @@ fn effort_of(out: &Path) -> f64 {
 #[test]
 fn j_recomputed_from_the_output_is_the_objective() {
     let (out, _) = docstring_case("optimize_effort", &["--rate", "1000"]);
-    let s = json(&out.join("summary.json"));
-    assert_eq!(s["objective"]["name"], "effort");
-    let reported = s["objective"]["value"].as_f64().unwrap();
+    let s = summary(&out.join("summary.json"));
+    let objective = s.objective.unwrap();
+    assert_eq!(objective.name, "effort");
+    let reported = objective.value;
     let j = effort_of(&out);
     // The trapezoid at 1 kHz against the solver's Gauss rule: both approximate the same
     // integral to about 1e-5 of it.
     assert!((j - reported).abs() <= 5e-5 * reported, "{j} vs {reported}");
     // No worse than the baseline's 0.5106 (the fixture test in crates/handstand checks more).
     assert!(reported < 0.5106 * 1.005, "{reported}");
-    assert_eq!(s["solver"]["converged"], true);
-    assert_eq!(s["solver"]["starts"], 4);
-    for key in ["iterations", "spread", "solve_s"] {
-        assert!(s["solver"][key].as_f64().unwrap() >= 0.0, "{key}");
-    }
+    let solver = s.solver.unwrap();
+    assert!(solver.converged);
+    assert_eq!(solver.starts, 4);
+    assert!(solver.iterations > 0 && solver.spread >= 0.0 && solver.solve_s >= 0.0);
 }
 
 #[test]
@@ -227,6 +225,7 @@ fn the_outputs_are_analyzes_plus_objective_and_solver() {
     );
     let analyzed = dir.join("film");
     analyze_example(1, &analyzed, &["--quiet"]);
+    // The keys as written, not as typed: optimize's file holds every key of analyze's.
     let (a, o) = (
         json(&analyzed.join("summary.json")),
         json(&out.join("summary.json")),
@@ -237,37 +236,32 @@ fn the_outputs_are_analyzes_plus_objective_and_solver() {
             "summary.json lacks analyze's key {key}"
         );
     }
-    for key in ["name", "value"] {
-        assert!(o["objective"].get(key).is_some());
-    }
-    for key in ["converged", "iterations", "starts", "spread", "solve_s"] {
-        assert!(o["solver"].get(key).is_some(), "{key}");
-    }
+    let (a, o) = (
+        summary(&analyzed.join("summary.json")),
+        summary(&out.join("summary.json")),
+    );
+    assert!(a.objective.is_none() && a.solver.is_none() && a.optimization.is_none());
+    assert_eq!(o.objective.unwrap().name, "effort");
+    let solver = o.solver.unwrap();
+    assert!(solver.converged && solver.iterations > 0 && solver.starts >= 1);
     assert_eq!(
         csv(&analyzed.join("timeseries.csv")).0,
         csv(&out.join("timeseries.csv")).0
     );
     // The film's posture at IP, its time and its hip angle at GHJF (the film's Table 1 and 2,
     // rounded there to 1e-3).
-    let opt = &o["optimization"];
-    let t1 = &a["table1"];
-    let close = |x: &serde_json::Value, y: &serde_json::Value| {
-        (x.as_f64().unwrap() - y.as_f64().unwrap()).abs() < 1e-3
-    };
+    let opt = o.optimization.unwrap();
+    let (ip, ghjf) = (a.table1.ip.unwrap(), a.table1.ghjf.unwrap());
+    let close = |x: f64, y: f64| (x - y).abs() < 1e-3;
     assert!(
-        close(&opt["time_s"], &a["table2"]["total_time_s"]),
-        "{opt} {}",
-        a["table2"]
+        close(opt.time_s, a.table2.total_time_s.unwrap()),
+        "{opt:?} {:?}",
+        a.table2
     );
-    assert!(
-        close(&opt["ip_hip_deg"], &t1["ip"]["hip_angle_deg"]),
-        "{opt} {t1}"
-    );
-    assert!(close(
-        &opt["ip_shoulder_deg"],
-        &t1["ip"]["shoulder_angle_deg"]
-    ));
-    assert!(close(&opt["hip_min_deg"], &t1["ghjf"]["hip_angle_deg"]));
+    assert!(close(opt.ip_hip_deg, ip.hip_angle_deg), "{opt:?} {ip:?}");
+    assert!(close(opt.ip_shoulder_deg, ip.shoulder_angle_deg));
+    assert!(close(opt.hip_min_deg, ghjf.hip_angle_deg));
+    assert_eq!(opt.like.as_deref(), Some(s(&film)));
     // An option given overrides the film.
     ok(&[
         "optimize",
@@ -284,8 +278,10 @@ fn the_outputs_are_analyzes_plus_objective_and_solver() {
         "--quiet",
     ]);
     assert_eq!(
-        json(&out.join("summary.json"))["optimization"]["time_s"],
-        4.0
+        summary(&out.join("summary.json"))
+            .optimization
+            .map(|o| o.time_s),
+        Some(4.0)
     );
 }
 
@@ -318,14 +314,11 @@ fn a_free_share_is_no_worse_than_a_given_one() {
         ]);
         (out, ())
     };
-    let value = |d: &Path| {
-        json(&d.join("summary.json"))["objective"]["value"]
-            .as_f64()
-            .unwrap()
-    };
-    let share = json(&free.join("summary.json"))["optimization"]["ghjf_share"]
-        .as_f64()
-        .unwrap();
+    let value = |d: &Path| summary(&d.join("summary.json")).objective.unwrap().value;
+    let share = summary(&free.join("summary.json"))
+        .optimization
+        .unwrap()
+        .ghjf_share;
     assert!(share > 0.05 && share < 0.95, "{share}");
     assert!(
         value(&free) <= value(&fixed) * 1.001,
@@ -340,17 +333,15 @@ fn the_peak_objective_lowers_the_peak() {
     let (effort, _) = docstring_case("optimize_peak_effort", &["--quiet"]);
     let (peak, _) = docstring_case("optimize_peak", &["--objective", "peak", "--quiet"]);
     let p = |d: &Path| {
-        json(&d.join("summary.json"))["peak_shoulder_pct_planche"]
-            .as_f64()
-            .unwrap()
+        summary(&d.join("summary.json"))
+            .peak_shoulder_pct_planche
             .abs()
     };
-    let s = json(&peak.join("summary.json"));
-    assert_eq!(s["objective"]["name"], "peak");
+    let objective = summary(&peak.join("summary.json")).objective.unwrap();
+    assert_eq!(objective.name, "peak");
     // The reported peak (largest over the check instants) is the largest over the samples
     // to the resolution of the check instants (8 per span).
-    let value = s["objective"]["value"].as_f64().unwrap()
-        - 1e-3 * s["objective"]["effort_J_s"].as_f64().unwrap();
+    let value = objective.value - 1e-3 * objective.effort_J_s;
     assert!(
         (100.0 * value - p(&peak)).abs() < 0.5,
         "{value} vs {}",

@@ -203,14 +203,13 @@ fn a_negative_hip_reduction_is_a_shallower_pike() {
     let stdout = ok(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(stdout.contains("  hip +10 deg at GHJF: peak "), "{stdout}");
     assert!(stdout.contains("  hip -5 deg at GHJF: peak "), "{stdout}");
-    let summary = json(&dir.join("out/summary.json"));
-    let v = &summary["hip_variants"];
-    assert_eq!(v[0]["reduction_deg"], -10.0);
-    assert_eq!(v[0]["folder"], "hip_plus_10");
-    assert_eq!(v[1]["folder"], "hip_minus_5");
+    let v = summary(&dir.join("out/summary.json")).hip_variants.unwrap();
+    assert_eq!(v[0].reduction_deg, -10.0);
+    assert_eq!(v[0].folder, "hip_plus_10");
+    assert_eq!(v[1].folder, "hip_minus_5");
     // The shallower variant's greatest hip flexion is 10 degrees more than the plan's 35.
-    let variant = json(&dir.join("out/hip_plus_10/summary.json"));
-    let hip = variant["table1"]["ghjf"]["hip_angle_deg"].as_f64().unwrap();
+    let variant = summary(&dir.join("out/hip_plus_10/summary.json"));
+    let hip = variant.table1.ghjf.unwrap().hip_angle_deg;
     assert!((hip - 45.0).abs() < 0.01, "{hip}");
 }
 

@@ -15,10 +15,6 @@ fn scaled(k: f64) -> [f64; 4] {
     EXAMPLE_NM.map(|v| v * k)
 }
 
-fn max_of(s: &serde_json::Value, side: &str) -> f64 {
-    s[side]["max_utilisation"].as_f64().unwrap()
-}
-
 /// The column of `name` as numbers (empty cells as NaN).
 fn column(dir: &Path, name: &str) -> Vec<f64> {
     let (h, rows) = csv(&dir.join("timeseries.csv"));
@@ -37,16 +33,14 @@ fn subject5_with_the_example_capacity_is_coordination() {
     let out = dir.join("out");
     let stdout = strength_example(5, &example("capacity.toml"), &out, &[]);
     assert!(stdout.contains("verdict       coordination"), "{stdout}");
-    let s = json(&out.join("summary.json"));
-    assert_eq!(s["verdict"], "coordination");
-    let (film, best) = (max_of(&s, "film"), max_of(&s, "optimal"));
+    let s = strength_summary(&out.join("summary.json"));
+    assert_eq!(s.verdict, "coordination");
+    let (film, best) = (s.film.max_utilisation, s.optimal.check.max_utilisation);
     assert!(film > 1.0 && best < 1.0, "film {film}, best {best}");
-    let t = s["film"]["first_failure_time_s"].as_f64().unwrap();
-    let a = s["film"]["first_failure_shoulder_angle_deg"]
-        .as_f64()
-        .unwrap();
-    assert!(s["optimal"]["first_failure_time_s"].is_null());
-    assert_eq!(s["optimal"]["converged"], true);
+    let t = s.film.first_failure_time_s.unwrap();
+    let a = s.film.first_failure_shoulder_angle_deg.unwrap();
+    assert_eq!(s.optimal.check.first_failure_time_s, None);
+    assert!(s.optimal.converged);
     // The first failure is a frame of the film whose utilisation exceeds 1, and none before.
     let film_dir = out.join("film");
     let time = column(&film_dir, "time_s");
@@ -61,11 +55,11 @@ fn subject5_with_the_example_capacity_is_coordination() {
     // Both folders hold analyze's outputs; optimal/ also optimize's keys.
     for sub in ["film", "optimal"] {
         assert!(out.join(sub).join("timeseries.csv").is_file());
-        assert!(json(&out.join(sub).join("summary.json"))["planche_torque_Nm"].is_number());
+        assert!(summary(&out.join(sub).join("summary.json")).planche_torque_Nm < 0.0);
     }
-    let o = json(&out.join("optimal").join("summary.json"));
-    assert_eq!(o["objective"]["name"], "utilisation");
-    assert!(o["solver"]["converged"].as_bool().unwrap());
+    let o = summary(&out.join("optimal").join("summary.json"));
+    assert_eq!(o.objective.unwrap().name, "utilisation");
+    assert!(o.solver.unwrap().converged);
 }
 
 #[test]
@@ -127,23 +121,23 @@ fn verdicts_on_constructed_capacities() {
         &out,
         &["--ghjf-share", "0.3", "--quiet"],
     );
-    let s = json(&out.join("summary.json"));
-    assert_eq!(s["verdict"], "feasible");
-    assert!(s["film"]["first_failure_time_s"].is_null());
-    assert!(s["film"]["first_failure_shoulder_angle_deg"].is_null());
-    let film10 = max_of(&s, "film");
+    let s = strength_summary(&out.join("summary.json"));
+    assert_eq!(s.verdict, "feasible");
+    assert_eq!(s.film.first_failure_time_s, None);
+    assert_eq!(s.film.first_failure_shoulder_angle_deg, None);
+    let film10 = s.film.max_utilisation;
     assert!(film10 > 0.08 && film10 < 0.13, "{film10}");
 
     let weak = dir.join("weak");
     std::fs::create_dir_all(&weak).unwrap();
     let out = weak.join("out");
     strength_example(5, &capacity_file(&weak, scaled(0.3)), &out, &["--quiet"]);
-    let s = json(&out.join("summary.json"));
-    assert_eq!(s["verdict"], "strength");
+    let s = strength_summary(&out.join("summary.json"));
+    assert_eq!(s.verdict, "strength");
     // The film's utilisation scales exactly as 1 / capacity.
-    assert!((max_of(&s, "film") * 0.3 - film10 * 10.0).abs() < 1e-9 * film10);
-    assert!(max_of(&s, "optimal") > 1.0);
-    assert!(!s["optimal"]["first_failure_time_s"].is_null());
+    assert!((s.film.max_utilisation * 0.3 - film10 * 10.0).abs() < 1e-9 * film10);
+    assert!(s.optimal.check.max_utilisation > 1.0);
+    assert!(s.optimal.check.first_failure_time_s.is_some());
 }
 
 #[test]

@@ -95,24 +95,22 @@ fn study_tables_match_the_summaries_they_come_from() {
     let (h2, t2) = csv(&out.join("table2.csv"));
     for n in 1..=5 {
         for (kind, col) in [("film", "film"), ("simulation", "sim")] {
-            let sm = json(&out.join(format!("subject{n}/{kind}/summary.json")));
+            let sm = summary(&out.join(format!("subject{n}/{kind}/summary.json")));
             let c1 = h1
                 .iter()
                 .position(|h| *h == format!("subject{n}_{col}"))
                 .unwrap();
-            for (event, key) in [("At IP", "ip"), ("At GHJF", "ghjf"), ("At FP", "fp")] {
+            let t = &sm.table1;
+            for (event, at) in [("At IP", &t.ip), ("At GHJF", &t.ghjf), ("At FP", &t.fp)] {
+                let at = at.as_ref().unwrap();
                 for (param, k) in [
-                    ("Wrist JA", "wrist_angle_deg"),
-                    ("Shoulder JA", "shoulder_angle_deg"),
-                    ("Hip JA", "hip_angle_deg"),
-                    ("CM position", "cm_angle_deg"),
+                    ("Wrist JA", at.wrist_angle_deg),
+                    ("Shoulder JA", at.shoulder_angle_deg),
+                    ("Hip JA", at.hip_angle_deg),
+                    ("CM position", at.cm_angle_deg),
                 ] {
                     let v: f64 = row(&t1, event, param)[c1].parse().unwrap();
-                    assert_eq!(
-                        v,
-                        sm["table1"][key][k].as_f64().unwrap(),
-                        "subject{n} {kind} {event} {param}"
-                    );
+                    assert_eq!(v, k, "subject{n} {kind} {event} {param}");
                 }
             }
             let c2 = h2
@@ -120,16 +118,12 @@ fn study_tables_match_the_summaries_they_come_from() {
                 .position(|h| *h == format!("subject{n}_{col}"))
                 .unwrap();
             for (param, k) in [
-                ("Tot. time (TT)", "total_time_s"),
-                ("% of TT from IP to GHJF", "pct_ip_to_ghjf"),
-                ("% of TT from GHJF to FP", "pct_ghjf_to_fp"),
+                ("Tot. time (TT)", sm.table2.total_time_s),
+                ("% of TT from IP to GHJF", sm.table2.pct_ip_to_ghjf),
+                ("% of TT from GHJF to FP", sm.table2.pct_ghjf_to_fp),
             ] {
                 let v: f64 = row(&t2, "", param)[c2].parse().unwrap();
-                assert_eq!(
-                    v,
-                    sm["table2"][k].as_f64().unwrap(),
-                    "subject{n} {kind} {param}"
-                );
+                assert_eq!(Some(v), k, "subject{n} {kind} {param}");
             }
         }
     }
@@ -171,24 +165,20 @@ fn simulate_a_plan_with_hip_variants() {
         "5,10",
     ]);
     assert!(stdout.contains("SIMULATED"));
-    let sm = json(&out.join("summary.json"));
-    assert_eq!(sm["synthetic"], true);
-    assert!((sm["table2"]["total_time_s"].as_f64().unwrap() - 6.0).abs() < 1e-9);
-    assert!((sm["table2"]["pct_ip_to_ghjf"].as_f64().unwrap() - 37.0).abs() < 0.01);
-    assert!((sm["table1"]["ghjf"]["hip_angle_deg"].as_f64().unwrap() - 35.0).abs() < 1e-3);
-    let v = sm["hip_variants"].as_array().unwrap();
+    let sm = summary(&out.join("summary.json"));
+    assert!(sm.synthetic);
+    assert!((sm.table2.total_time_s.unwrap() - 6.0).abs() < 1e-9);
+    assert!((sm.table2.pct_ip_to_ghjf.unwrap() - 37.0).abs() < 0.01);
+    assert!((sm.table1.ghjf.as_ref().unwrap().hip_angle_deg - 35.0).abs() < 1e-3);
+    let v = sm.hip_variants.as_ref().unwrap();
     assert_eq!(v.len(), 2);
     for (variant, d) in v.iter().zip([5.0, 10.0]) {
-        assert_eq!(variant["reduction_deg"], d);
-        let folder = out.join(variant["folder"].as_str().unwrap());
-        let vs = json(&folder.join("summary.json"));
-        assert!(
-            (vs["table1"]["ghjf"]["hip_angle_deg"].as_f64().unwrap() - (35.0 - d)).abs() < 1e-3
-        );
+        assert_eq!(variant.reduction_deg, d);
+        let vs = summary(&out.join(&variant.folder).join("summary.json"));
+        assert!((vs.table1.ghjf.unwrap().hip_angle_deg - (35.0 - d)).abs() < 1e-3);
         // Change in peak as the summary states it: variant peak minus base peak.
-        let change = vs["peak_shoulder_pct_planche"].as_f64().unwrap()
-            - sm["peak_shoulder_pct_planche"].as_f64().unwrap();
-        assert!((change - variant["peak_change_pct_points"].as_f64().unwrap()).abs() < 0.01);
+        let change = vs.peak_shoulder_pct_planche - sm.peak_shoulder_pct_planche;
+        assert!((change - variant.peak_change_pct_points).abs() < 0.01);
     }
     assert!(out.join("figures/hip_variants.svg").is_file());
     // Same columns as analyze.
@@ -212,16 +202,21 @@ fn simulate_like_a_film_writes_both_and_a_comparison() {
         "-q",
     ]);
     let (film, sim) = (
-        json(&out.join("film/summary.json")),
-        json(&out.join("summary.json")),
+        summary(&out.join("film/summary.json")),
+        summary(&out.join("summary.json")),
     );
-    assert_eq!(film["synthetic"], true, "the example film is synthetic too");
-    for k in ["shoulder_angle_deg", "hip_angle_deg"] {
-        for e in ["ip", "ghjf", "fp"] {
-            let (a, b) = (
-                film["table1"][e][k].as_f64().unwrap(),
-                sim["table1"][e][k].as_f64().unwrap(),
-            );
+    assert!(film.synthetic, "the example film is synthetic too");
+    let (f, m) = (&film.table1, &sim.table1);
+    for (e, a, b) in [
+        ("ip", &f.ip, &m.ip),
+        ("ghjf", &f.ghjf, &m.ghjf),
+        ("fp", &f.fp, &m.fp),
+    ] {
+        let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+        for (k, a, b) in [
+            ("shoulder", a.shoulder_angle_deg, b.shoulder_angle_deg),
+            ("hip", a.hip_angle_deg, b.hip_angle_deg),
+        ] {
             assert!((a - b).abs() < 1e-3, "{e} {k}: {a} vs {b}");
         }
     }

@@ -20,24 +20,22 @@ fn bands_are_added_to_the_outputs_and_the_usual_columns_keep_their_order() {
     assert_eq!(rows1[100][..h0.len()], rows0[100][..]);
     // The band holds the value at the frame where the torque is largest.
     let col = |name: &str| h1.iter().position(|h| h == name).unwrap();
-    let s0 = json(&plain.join("summary.json"));
-    assert!(s0.get("uncertainty").is_none());
-    let s1 = json(&banded.join("summary.json"));
-    let u = &s1["uncertainty"];
-    assert_eq!(u["draws"], 60);
-    assert_eq!(u["seed"], 3);
-    let p = &u["peak_shoulder_pct_planche"];
-    let (lo, hi) = (p["p05"].as_f64().unwrap(), p["p95"].as_f64().unwrap());
-    assert!(lo < hi && hi - lo < 30.0, "{p}");
-    let shares: f64 = u["sources"]
-        .as_object()
-        .unwrap()
-        .values()
-        .filter_map(|v| v["variance_share"].as_f64())
-        .sum();
+    assert_eq!(summary(&plain.join("summary.json")).uncertainty, None);
+    let s1 = summary(&banded.join("summary.json"));
+    let u = s1.uncertainty.as_ref().unwrap();
+    assert_eq!(u.draws, 60);
+    assert_eq!(u.seed, 3);
+    let p = &u.peak_shoulder_pct_planche;
+    let (lo, hi) = (p.p05.unwrap(), p.p95.unwrap());
+    assert!(lo < hi && hi - lo < 30.0, "{p:?}");
+    let shares: f64 = u.sources.shares().iter().filter_map(|(_, x)| *x).sum();
     assert!((shares - 1.0).abs() < 1e-3, "{shares}");
-    assert!(u["table1"]["ghjf"]["hip_angle_deg"]["p50"].is_number());
-    assert!(u["table2"]["total_time_s"]["draws"].as_u64().unwrap() > 50);
+    let hip = &u.table1.ghjf.hip_angle_deg;
+    assert!(
+        hip.p05.is_some() && hip.p05 <= hip.p50 && hip.p50 <= hip.p95,
+        "{hip:?}"
+    );
+    assert!(u.table2.total_time_s.draws > 50);
     let k = (1..rows1.len())
         .max_by(|&a, &b| {
             let t = |r: usize| {
@@ -70,10 +68,10 @@ fn every_source_off_gives_zero_width_and_bad_values_are_refused() {
             "0",
         ],
     );
-    let s = json(&out.join("summary.json"));
-    let p = &s["uncertainty"]["peak_shoulder_pct_planche"];
-    assert_eq!(p["p05"], p["p95"]);
-    assert_eq!(p["p50"], s["peak_shoulder_pct_planche"]);
+    let s = summary(&out.join("summary.json"));
+    let p = &s.uncertainty.as_ref().unwrap().peak_shoulder_pct_planche;
+    assert_eq!(p.p05, p.p95);
+    assert_eq!(p.p50, Some(s.peak_shoulder_pct_planche));
     for bad in [
         &["--uncertainty", "1"][..],
         &["--uncertainty", "10", "--segment-sd", "lots"],
@@ -129,8 +127,8 @@ fn the_study_shades_bands_gives_intervals_and_judges_the_hip_variants() {
     let v = |c: &str| ghjf_hip[col(c)].parse::<f64>().unwrap();
     assert!(v("subject1_film_p05") < v("subject1_film") + 5.0);
     assert!(v("subject1_film_p95") > v("subject1_film") - 5.0);
-    let film = json(&out.join("subject1/film/summary.json"));
-    assert_eq!(film["uncertainty"]["draws"], 40);
+    let film = summary(&out.join("subject1/film/summary.json"));
+    assert_eq!(film.uncertainty.map(|u| u.draws), Some(40));
     let report = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(report.contains("half the film's 90 % band"));
 

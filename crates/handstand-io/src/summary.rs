@@ -133,7 +133,7 @@ pub enum Cutoff {
     PerCoordinate(BTreeMap<String, f64>),
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PhaseEvent {
     pub frame: usize,
     pub time_s: f64,
@@ -160,7 +160,7 @@ pub struct SegmentSummary {
 }
 
 /// A row of the paper's Table 1: the posture at one event.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Table1Row {
     pub cm_angle_deg: f64,
     pub cm_x_m: f64,

@@ -50,6 +50,19 @@ pub fn json(path: &Path) -> serde_json::Value {
     .unwrap()
 }
 
+/// A summary.json of analyze, simulate or optimize, typed: reading it checks every key and
+/// its type.
+pub fn summary(path: &Path) -> handstand_io::summary::Summary {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The summary.json of `strength`, typed.
+pub fn strength_summary(path: &Path) -> handstand_io::summary::StrengthSummary {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
