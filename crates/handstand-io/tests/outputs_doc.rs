@@ -31,7 +31,11 @@ fn the_column_table_is_the_generated_one() {
     let end = doc.find(COLUMNS_END).expect("the columns end marker");
     let generated = handstand_io::columns::markdown();
     if std::env::var_os("HANDSTAND_BLESS").is_some() {
-        std::fs::write(&path, format!("{}{generated}{}", &doc[..start], &doc[end..])).unwrap();
+        std::fs::write(
+            &path,
+            format!("{}{generated}{}", &doc[..start], &doc[end..]),
+        )
+        .unwrap();
         return;
     }
     assert!(
