@@ -321,6 +321,20 @@ pub fn write_outputs(
     write_outputs_with_bands(dir, a, ctx, None)
 }
 
+/// The content of summary.json: the analysis in `ctx`, with the bands of `--uncertainty`
+/// where there are some.
+pub fn summary_with_bands(
+    a: &Analysis,
+    ctx: &SummaryContext,
+    bands: Option<&Uncertainty>,
+) -> serde_json::Value {
+    let mut s = summary(a, ctx);
+    if let Some(u) = bands {
+        s["uncertainty"] = uncertainty_json(u);
+    }
+    s
+}
+
 /// `write_outputs`, with the bands of `--uncertainty` where there are some.
 pub fn write_outputs_with_bands(
     dir: &Path,
@@ -332,10 +346,7 @@ pub fn write_outputs_with_bands(
     write_file(&dir.join("timeseries.csv"), |w| {
         write_timeseries_with_bands(w, a, bands)
     })?;
-    let mut s = summary(a, ctx);
-    if let Some(u) = bands {
-        s["uncertainty"] = uncertainty_json(u);
-    }
+    let s = summary_with_bands(a, ctx, bands);
     let sj = dir.join("summary.json");
     let text = serde_json::to_string_pretty(&s)
         .map_err(|e| Failure(format!("{}: cannot encode the summary: {e}", sj.display())))?;
