@@ -388,7 +388,7 @@ pub fn declares_synthetic(path: &Path) -> bool {
 
 /// The trials named on the command line: files as given; a folder of trial files (.csv,
 /// .trc, .c3d) expands to them, in name order; any other folder is one OpenPose recording.
-fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
+pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
