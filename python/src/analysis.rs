@@ -164,7 +164,13 @@ impl Analysis {
     /// `handstand analyze --out dir` does; `sto` adds angles.sto and loads.sto, `trc` adds
     /// markers.trc (OpenSim). Returns the paths written.
     #[pyo3(signature = (dir, *, sto = false, trc = false))]
-    fn to_files(&self, py: Python<'_>, dir: PathBuf, sto: bool, trc: bool) -> PyResult<Vec<PathBuf>> {
+    fn to_files<'py>(
+        &self,
+        py: Python<'py>,
+        dir: PathBuf,
+        sto: bool,
+        trc: bool,
+    ) -> PyResult<Vec<Bound<'py, PyAny>>> {
         let mut files: Vec<(&str, &str)> = vec![
             ("timeseries.csv", &self.timeseries_csv),
             ("summary.json", &self.summary_json),
@@ -176,8 +182,11 @@ impl Analysis {
         if trc {
             files.push(("markers.trc", &self.markers_trc));
         }
-        py.allow_threads(|| write_files(&dir, &files))
-            .map_err(handstand_error)
+        let written = py
+            .allow_threads(|| write_files(&dir, &files))
+            .map_err(handstand_error)?;
+        let path = py.import_bound("pathlib")?.getattr("Path")?;
+        written.iter().map(|p| path.call1((p,))).collect()
     }
 
     fn __repr__(&self) -> String {

@@ -50,7 +50,12 @@ fn float_array<'py>(
     if shape.len() != ndim || (ndim == 2 && shape[1] != 8) {
         let want = if ndim == 1 { "(n,)" } else { "(n, 8)" };
         return Err(HandstandError::new_err(format!(
-            "{ARRAY_TRIAL}: {what} has shape {shape:?}; give shape {want}"
+            "{ARRAY_TRIAL}: {what} has shape ({}); give shape {want}",
+            shape
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         )));
     }
     Ok(a)
