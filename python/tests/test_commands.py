@@ -47,13 +47,18 @@ def test_optimize_writes_into_out(cli, tmp_path):
     assert without_wall_time(json.loads((tmp_path / "py" / "summary.json").read_text())) == expected
 
 
-def test_strength(cli, tmp_path):
-    args = ["examples/subject5.csv", "--subject", "examples/subject5.toml", "--capacity", "examples/capacity.toml", "--rate", "20"]
-    out = cli_files(cli, tmp_path, "strength", *args)
+def test_strength():
+    """Subject 5's press fails for coordination (README, Study): the film exceeds the
+    capacity (utilisation 1.106 at 2.344 s, the film's own analysis), the best press from the
+    same start does not. The CLI's debug build takes minutes for this, so the values are
+    pinned instead of compared with it."""
     r = handstand.strength("examples/subject5.csv", subject="examples/subject5.toml",
                            capacity="examples/capacity.toml", rate=20)
-    assert without_wall_time(r.summary) == without_wall_time(json.loads((out / "summary.json").read_text()))
-    assert r.summary["film"]["max_time_s"] > 0
+    assert r.summary["verdict"] == "coordination"
+    assert r.summary["film"]["max_utilisation"] == pytest.approx(1.106483064859504, rel=1e-9)
+    assert r.summary["film"]["max_time_s"] == 2.34375
+    assert r.summary["trial"] == "examples/subject5.csv"
+    assert any(name.startswith("optimal/") for name in r.files)
 
 
 def test_study_of_one_press(tmp_path):
