@@ -275,7 +275,9 @@ pub fn analyze(
 /// trials.csv for analysed trials: per trial its input, folder, and summary.json text or
 /// error message.
 #[pyfunction]
-pub fn trials_table(rows: Vec<(String, String, Option<String>, Option<String>)>) -> PyResult<String> {
+pub fn trials_table(
+    rows: Vec<(String, String, Option<String>, Option<String>)>,
+) -> PyResult<String> {
     let rows = rows
         .into_iter()
         .map(|(input, folder, summary, error)| {

@@ -70,7 +70,13 @@ fn marker_set(time_s: Vec<f64>, coordinates: &[f64], unit: Unit) -> MarkerSet {
         points: (0..4)
             .map(|j| {
                 (0..n)
-                    .map(|k| [coordinates[8 * k + 2 * j], coordinates[8 * k + 2 * j + 1], 0.0])
+                    .map(|k| {
+                        [
+                            coordinates[8 * k + 2 * j],
+                            coordinates[8 * k + 2 * j + 1],
+                            0.0,
+                        ]
+                    })
                     .collect()
             })
             .collect(),
@@ -117,7 +123,12 @@ impl Trial {
         options: &ReadOptions,
     ) -> Result<LoadedTrial, Failure> {
         let set = marker_set(time_s, coordinates, unit);
-        Ok(preprocess(Path::new(ARRAY_TRIAL), Format::Csv, set, options)?)
+        Ok(preprocess(
+            Path::new(ARRAY_TRIAL),
+            Format::Csv,
+            set,
+            options,
+        )?)
     }
 
     /// Reads `path` with the CLI's reader options; `subject` only matters for

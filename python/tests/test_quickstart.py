@@ -1,0 +1,33 @@
+"""The quickstart example runs, with or without matplotlib."""
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import handstand
+from conftest import REPO
+
+SCRIPT = REPO / "python" / "examples" / "quickstart.py"
+
+
+def run(tmp_path, *args):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    return subprocess.run([sys.executable, str(SCRIPT), *args], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, check=True).stdout
+
+
+def test_quickstart_prints_the_analysis(tmp_path):
+    out = run(tmp_path)
+    a = handstand.analyze("examples/subject1.csv", subject="examples/subject1.toml")
+    peak = abs(a.columns["T_shoulder_Nm"]).max()
+    assert "225 frames, 0.00-7.00 s" in out
+    assert f"peak shoulder torque {peak:.1f} N·m" in out
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        assert "matplotlib is not installed" in out
+    else:
+        figure = tmp_path / "shoulder_torque.png"
+        assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert f"wrote shoulder_torque.png" in out
