@@ -159,3 +159,18 @@ def test_columns_without_pandas_are_numpy():
     assert cols["T_shoulder_Nm"].dtype == np.float64
     assert cols["phase"][0] == "rest_before"
     np.testing.assert_array_equal(cols["T_shoulder_Nm"], a.timeseries["T_shoulder_Nm"].to_numpy())
+
+
+def test_without_pandas_tables_are_dicts_of_numpy(monkeypatch):
+    """numpy is the only requirement: without pandas the time series and the trials table
+    are dicts of numpy arrays with the same columns and numbers."""
+    with_pandas = handstand.analyze(EXAMPLES[0], subject=subject_of(EXAMPLES[0])).timeseries
+    monkeypatch.setitem(__import__("sys").modules, "pandas", None)
+    a = handstand.analyze(EXAMPLES[0], subject=subject_of(EXAMPLES[0]))
+    series = a.timeseries
+    assert isinstance(series, dict)
+    assert list(series) == list(with_pandas.columns)
+    np.testing.assert_array_equal(series["T_hip_Nm"], with_pandas["T_hip_Nm"].to_numpy())
+    table = handstand.analyze_many(EXAMPLES[:2]).table
+    assert isinstance(table, dict)
+    assert list(table["folder"]) == ["subject1", "subject2"]
