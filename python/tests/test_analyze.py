@@ -145,6 +145,8 @@ def test_gaps_in_arrays_are_filled_as_in_files():
     np.testing.assert_allclose(t.coordinates[11, 4], (c[9, 4] + c[13, 4]) / 2, rtol=1e-12)
     summary = handstand.analyze(t, subject=subject_of(EXAMPLES[0])).summary
     assert summary["filled_gaps"] == ["hip_x: 3 frame(s) from frame 10 (frame 10) filled by interpolation"]
+    again = handstand.analyze(pickle.loads(pickle.dumps(t)), subject=subject_of(EXAMPLES[0]))
+    assert again.summary == summary
     c[10:20, 4] = np.nan
     with pytest.raises(handstand.HandstandError, match="hip_x"):
         handstand.Trial(trial.time_s, c)
@@ -174,3 +176,19 @@ def test_without_pandas_tables_are_dicts_of_numpy(monkeypatch):
     table = handstand.analyze_many(EXAMPLES[:2]).table
     assert isinstance(table, dict)
     assert list(table["folder"]) == ["subject1", "subject2"]
+
+
+def test_pickled_file_trial_keeps_its_lines(tmp_path):
+    """A gap filled in a file is reported by its line, before and after pickling."""
+    lines = open(EXAMPLES[0]).read().splitlines()
+    header = next(k for k, l in enumerate(lines) if not l.startswith("#"))
+    cells = lines[header + 20].split(",")
+    cells[5] = ""
+    lines[header + 20] = ",".join(cells)
+    path = tmp_path / "gap.csv"
+    path.write_text("\n".join(lines) + "\n")
+    trial = handstand.read_trial(path)
+    summary = handstand.analyze(trial, subject=subject_of(EXAMPLES[0])).summary
+    assert summary["filled_gaps"] == [f"hip_x: 1 frame(s) from frame 19 (line {header + 21}) filled by interpolation"]
+    again = handstand.analyze(pickle.loads(pickle.dumps(trial)), subject=subject_of(EXAMPLES[0]))
+    assert again.summary == summary
