@@ -316,6 +316,18 @@ pub fn write_outputs(dir: &Path, a: &Analysis, ctx: &SummaryContext) -> Result<S
     write_outputs_with_bands(dir, a, ctx, None)
 }
 
+/// The content of summary.json: the analysis in `ctx`, with the bands of `--uncertainty`
+/// where there are some.
+pub fn summary_with_bands(
+    a: &Analysis,
+    ctx: &SummaryContext,
+    bands: Option<&Uncertainty>,
+) -> Summary {
+    let mut s = summary(a, ctx);
+    s.uncertainty = bands.map(uncertainty_summary);
+    s
+}
+
 /// `write_outputs`, with the bands of `--uncertainty` where there are some.
 pub fn write_outputs_with_bands(
     dir: &Path,
@@ -327,8 +339,7 @@ pub fn write_outputs_with_bands(
     write_file(&dir.join("timeseries.csv"), |w| {
         write_timeseries_with_bands(w, a, bands)
     })?;
-    let mut s = summary(a, ctx);
-    s.uncertainty = bands.map(uncertainty_summary);
+    let s = summary_with_bands(a, ctx, bands);
     write_summary(&dir.join("summary.json"), &s)?;
     Ok(s)
 }
@@ -379,7 +390,7 @@ pub fn declares_synthetic(path: &Path) -> bool {
 
 /// The trials named on the command line: files as given; a folder of trial files (.csv,
 /// .trc, .c3d) expands to them, in name order; any other folder is one OpenPose recording.
-fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
+pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
