@@ -1,30 +1,77 @@
 //! The paper's figures 2 to 8, drawn from the presses of a study.
 
+use crate::style::{look, look_at, Kind, Look, Segment};
 use crate::svg::{
-    render_figure, BandArea, LinePanel, Panel, Series, Stick, StickPanel, Stroke, PALETTE,
+    render_figure, BandArea, LegendItem, LinePanel, Marker, Panel, Series, Stick, StickPanel,
+    Stroke,
 };
 use crate::{press, StudiedPress};
 use handstand::analysis::{Analysis, Frame};
-use handstand::phases::Phases;
 
-const FILM: &str = PALETTE[0];
-const SIMUL: &str = PALETTE[1];
+/// What a curve is plotted against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Against {
+    /// Time from IP (s).
+    Time,
+    /// Shoulder joint angle (deg).
+    Shoulder,
+}
 
-/// Points (shoulder angle in degrees, value) from IP to FP.
-fn vs_shoulder(a: &Analysis, value: impl Fn(&Frame) -> f64) -> Vec<(f64, f64)> {
-    a.frames[press(a).ip..=press(a).fp]
+/// Points (x, value) from IP to FP, x being time from IP or the shoulder angle.
+fn points(a: &Analysis, against: Against, value: impl Fn(&Frame) -> f64) -> Vec<(f64, f64)> {
+    let ph = press(a);
+    let t0 = a.frames[ph.ip].time_s;
+    a.frames[ph.ip..=ph.fp]
         .iter()
-        .map(|f| (f.shoulder_angle_rad.to_degrees(), value(f)))
+        .map(|f| {
+            let x = match against {
+                Against::Time => f.time_s - t0,
+                Against::Shoulder => f.shoulder_angle_rad.to_degrees(),
+            };
+            (x, value(f))
+        })
         .collect()
 }
 
-/// Points (time from IP in s, value) from IP to FP.
-fn vs_time(a: &Analysis, value: impl Fn(&Frame) -> f64) -> Vec<(f64, f64)> {
-    let t0 = a.frames[press(a).ip].time_s;
-    a.frames[press(a).ip..=press(a).fp]
-        .iter()
-        .map(|f| (f.time_s - t0, value(f)))
-        .collect()
+/// One curve of a press: its colour and marker, the kind's line style, its GHJF ringed.
+pub(crate) fn curve(
+    label: impl Into<String>,
+    a: &Analysis,
+    against: Against,
+    look: Look,
+    kind: Kind,
+    value: impl Fn(&Frame) -> f64,
+) -> Series {
+    let ph = press(a);
+    Series::new(label, points(a, against, value), look.color, kind.stroke())
+        .with_marker(Marker::filled(look.shape))
+        .with_ghjf(ph.ghjf - ph.ip)
+}
+
+/// `curve` for one segment of a figure that shows both (heavier, filled: trunk).
+fn segment_curve(
+    label: impl Into<String>,
+    a: &Analysis,
+    against: Against,
+    look: Look,
+    kind: Kind,
+    segment: Segment,
+    value: impl Fn(&Frame) -> f64,
+) -> Series {
+    curve(label, a, against, look, kind, value)
+        .with_width(segment.width())
+        .with_marker(segment.marker(look))
+}
+
+/// The film's GHJF as a labelled vertical line, against time or shoulder angle.
+fn ghjf_line(a: &Analysis, against: Against) -> (f64, String) {
+    let ph = press(a);
+    let g = &a.frames[ph.ghjf];
+    let x = match against {
+        Against::Time => g.time_s - a.frames[ph.ip].time_s,
+        Against::Shoulder => g.shoulder_angle_rad.to_degrees(),
+    };
+    (x, "GHJF (film)".into())
 }
 
 const SHOULDER_AXIS: &str = "shoulder joint angle (deg)";
@@ -65,108 +112,132 @@ pub fn least_piked(presses: &[StudiedPress]) -> Vec<&StudiedPress> {
     done
 }
 
-fn sticks(
-    a: &Analysis,
-    step_s: f64,
-    color_before: &'static str,
-    color_after: &'static str,
-    stroke: Stroke,
-) -> Vec<Stick> {
-    let Phases { ip, ghjf: g, fp } = press(a);
+/// The stick figures of a press from IP to FP, every `step_s` and at IP, GHJF and FP,
+/// spread left to right by `SPREAD_M_PER_S` of time from IP so that they do not overlap.
+/// The key frames are heavier and, when `labelled`, named.
+fn sequence(a: &Analysis, look: Look, kind: Kind, step_s: f64, labelled: bool) -> Vec<Stick> {
+    let ph = press(a);
+    let t0 = a.frames[ph.ip].time_s;
+    let keys = [(ph.ip, "IP"), (ph.ghjf, "GHJF"), (ph.fp, "FP")];
+    let near_key = |t: f64| {
+        keys.iter()
+            .any(|(k, _)| (a.frames[*k].time_s - t).abs() < 0.45 * step_s)
+    };
     let mut out = Vec::new();
-    let mut next = a.frames[ip].time_s;
-    for (k, f) in a.frames.iter().enumerate().take(fp + 1).skip(ip) {
-        let key = k == ip || k == g || k == fp;
-        if !key && f.time_s + 1e-9 < next {
+    let mut next = t0 + step_s;
+    for (k, f) in a.frames.iter().enumerate().take(ph.fp + 1).skip(ph.ip) {
+        let key = keys.iter().find(|(i, _)| *i == k).map(|(_, name)| *name);
+        let regular = f.time_s + 1e-9 >= next && !near_key(f.time_s);
+        if f.time_s + 1e-9 >= next {
+            next += step_s;
+        }
+        if key.is_none() && !regular {
             continue;
         }
-        next = f.time_s + step_s;
+        let dx = SPREAD_M_PER_S * (f.time_s - t0);
         let w = f.posture.wrist;
-        let joints = f
-            .posture
-            .joints()
-            .iter()
-            .map(|j| (j.x - w.x, j.y - w.y))
-            .collect();
-        let (color, width) = if key {
-            ("#000000", 2.6)
-        } else if k < g {
-            (color_before, 1.3)
-        } else {
-            (color_after, 1.3)
-        };
         out.push(Stick {
-            joints,
-            color,
-            stroke,
-            width,
+            joints: f
+                .posture
+                .joints()
+                .iter()
+                .map(|j| (j.x - w.x + dx, j.y - w.y))
+                .collect(),
+            color: look.color,
+            stroke: kind.stroke(),
+            width: if key.is_some() { 3.0 } else { 1.4 },
+            head: true,
+            label: key.filter(|_| labelled).map(str::to_string),
         });
     }
     out
 }
 
+/// How far apart Figure 2 spreads the stick figures: metres of page per second of press.
+const SPREAD_M_PER_S: f64 = 2.2;
+
 fn fig2(presses: &[StudiedPress]) -> String {
     let panels: Vec<Panel> = presses
         .iter()
         .map(|p| {
-            let mut s = sticks(&p.study.film, 0.4, PALETTE[0], PALETTE[1], Stroke::Solid);
+            let l = look(presses, p);
+            let mut s = sequence(&p.study.film, l, Kind::Film, 0.4, true);
             let mut legend = vec![
-                ("IP, GHJF, FP".to_string(), "#000000", Stroke::Solid),
-                ("IP to GHJF".into(), PALETTE[0], Stroke::Solid),
-                ("GHJF to FP".into(), PALETTE[1], Stroke::Solid),
+                LegendItem::line("film, every 0.4 s", l.color, Stroke::Solid, 1.4),
+                LegendItem::line("film at IP, GHJF, FP", l.color, Stroke::Solid, 3.0),
             ];
             if !p.study.completed {
                 s.extend(
-                    sticks(
-                        &p.study.simulation,
-                        0.6,
-                        "#777777",
-                        "#777777",
-                        Stroke::Dashed,
-                    )
-                    .into_iter()
-                    .map(|mut k| {
-                        k.stroke = Stroke::Dashed;
-                        k.color = "#777777";
-                        k.width = 1.2;
-                        k
-                    }),
+                    sequence(&p.study.simulation, l, Kind::Simulation, 0.4, false)
+                        .into_iter()
+                        .map(|k| Stick { width: 1.2, ..k }),
                 );
-                legend.push(("simulation".into(), "#777777", Stroke::Dashed));
+                legend.push(LegendItem::line(
+                    "simulation",
+                    l.color,
+                    Kind::Simulation.stroke(),
+                    1.2,
+                ));
             }
             Panel::Sticks(StickPanel {
                 title: p.label.clone(),
                 sticks: s,
                 legend,
+                wide: true,
             })
         })
         .collect();
     render_figure(
+        "fig2",
         "Figure 2. Stick-figure sequences, IP to GHJF to FP",
-        &format!("Wrist, shoulder, hip and ankle every 0.4 s from IP to FP, the wrist on the bar at the dot; thick lines at IP, GHJF and FP. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
+        &format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press; the wrist on the bar. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
         &panels,
-        3,
+        1,
     )
 }
 
-/// Trunk and leg angular velocity against time from IP, film solid and simulation dashed.
-fn velocity_panel(title: &str, film: &Analysis, sim: &Analysis) -> Panel {
+/// Trunk and leg angular velocity against time from IP, film and simulation.
+fn velocity_panel(title: &str, look: Look, film: &Analysis, sim: &Analysis) -> Panel {
+    segment_velocity_panel(title, look, film, sim, Against::Time)
+}
+
+/// Trunk (heavy, filled markers) and leg (light, open markers) angular velocity of the film
+/// (solid) and the simulation (dashed).
+fn segment_velocity_panel(
+    title: &str,
+    look: Look,
+    film: &Analysis,
+    sim: &Analysis,
+    against: Against,
+) -> Panel {
     let deg = |i: usize| move |x: &Frame| x.omega_rad_s[i].to_degrees();
+    let mut series = Vec::new();
+    for (segment, name, i) in [(Segment::Trunk, "trunk", 1), (Segment::Legs, "legs", 2)] {
+        for (kind, a) in [(Kind::Film, film), (Kind::Simulation, sim)] {
+            series.push(segment_curve(
+                format!("{name}, {}", kind.name()),
+                a,
+                against,
+                look,
+                kind,
+                segment,
+                deg(i),
+            ));
+        }
+    }
     Panel::Lines(LinePanel {
         title: title.into(),
-        x_label: "time from IP (s)".into(),
+        x_label: match against {
+            Against::Time => "time from IP (s)".into(),
+            Against::Shoulder => SHOULDER_AXIS.into(),
+        },
         y_label: "angular velocity (deg/s)".into(),
-        series: vec![
-            Series::new("trunk, film", vs_time(film, deg(1)), FILM, Stroke::Solid),
-            Series::new("trunk, simul", vs_time(sim, deg(1)), FILM, Stroke::Dashed),
-            Series::new("legs, film", vs_time(film, deg(2)), SIMUL, Stroke::Solid),
-            Series::new("legs, simul", vs_time(sim, deg(2)), SIMUL, Stroke::Dashed),
-        ],
+        x_range: (against == Against::Shoulder)
+            .then_some(SHOULDER_RANGE)
+            .flatten(),
+        series,
         reference_y: vec![0.0],
-        markers_x: vec![(
-            film.frames[press(film).ghjf].time_s - film.frames[press(film).ip].time_s,
-            "GHJF".into(),
-        )],
+        markers_x: vec![ghjf_line(film, against)],
         ..Default::default()
     })
 }
@@ -174,11 +245,19 @@ fn velocity_panel(title: &str, film: &Analysis, sim: &Analysis) -> Panel {
 fn fig3(presses: &[StudiedPress]) -> String {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
-        .map(|p| velocity_panel(&p.label, &p.study.film, &p.study.simulation))
+        .map(|p| {
+            velocity_panel(
+                &p.label,
+                look(presses, p),
+                &p.study.film,
+                &p.study.simulation,
+            )
+        })
         .collect();
     render_figure(
+        "fig3",
         "Figure 3. Trunk and leg angular velocity, film and simulation",
-        &format!("Segment angular velocities omega2 (trunk) and omega3 (legs), counterclockwise positive: a press turns both clockwise. Simulations turn them at constant velocity within each phase.{}", synthetic_note(presses)),
+        &format!("Segment angular velocities omega2 (trunk: heavy line, filled markers) and omega3 (legs: light line, open markers), counterclockwise positive: a press turns both clockwise. Film solid, simulation dashed; simulations turn them at constant velocity within each phase.{}", synthetic_note(presses)),
         &panels,
         3,
     )
@@ -194,13 +273,14 @@ fn fig4(presses: &[StudiedPress]) -> String {
             x_range: SHOULDER_RANGE,
             series: sel
                 .iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    Series::new(
+                .map(|p| {
+                    curve(
                         p.label.clone(),
-                        vs_shoulder(&p.study.film, get),
-                        PALETTE[i % PALETTE.len()],
-                        Stroke::Solid,
+                        &p.study.film,
+                        Against::Shoulder,
+                        look(presses, p),
+                        Kind::Film,
+                        get,
                     )
                 })
                 .collect(),
@@ -209,8 +289,9 @@ fn fig4(presses: &[StudiedPress]) -> String {
         })
     };
     render_figure(
+        "fig4",
         "Figure 4. Centre of mass relative to the wrist",
-        &format!("Horizontal (x, + in the direction the gymnast faces at the start) and vertical (y) position of the whole-body CM from the wrist joint, from film, IP to FP.{}", synthetic_note(presses)),
+        &format!("Horizontal (x, + in the direction the gymnast faces at the start) and vertical (y) position of the whole-body CM from the wrist joint, from film, IP to FP; a ring marks each press's GHJF.{}", synthetic_note(presses)),
         &[mk("CM x", "CM x from wrist (cm)", |f| 100.0 * f.cm.x), mk("CM y", "CM y from wrist (cm)", |f| 100.0 * f.cm.y)],
         2,
     )
@@ -220,48 +301,48 @@ fn fig5(presses: &[StudiedPress]) -> String {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
         .map(|p| {
-            let f = &p.study.film;
+            let (f, l) = (&p.study.film, look(presses, p));
             Panel::Lines(LinePanel {
                 title: p.label.clone(),
                 x_label: SHOULDER_AXIS.into(),
                 y_label: "wrist angle theta1 (deg)".into(),
                 x_range: SHOULDER_RANGE,
                 series: vec![
-                    Series::new(
-                        "actual",
-                        vs_shoulder(f, |x| x.theta_rad[0].to_degrees()),
-                        FILM,
-                        Stroke::Solid,
-                    ),
-                    Series::new(
-                        "required for balance",
-                        vs_shoulder(f, |x| {
-                            x.balance_theta1_rad.map_or(f64::NAN, f64::to_degrees)
-                        }),
-                        SIMUL,
-                        Stroke::Dashed,
+                    curve("actual (film)", f, Against::Shoulder, l, Kind::Film, |x| {
+                        x.theta_rad[0].to_degrees()
+                    }),
+                    curve(
+                        Kind::Required.name(),
+                        f,
+                        Against::Shoulder,
+                        l,
+                        Kind::Required,
+                        |x| x.balance_theta1_rad.map_or(f64::NAN, f64::to_degrees),
                     ),
                 ],
+                markers_x: vec![ghjf_line(f, Against::Shoulder)],
                 ..Default::default()
             })
         })
         .collect();
     render_figure(
+        "fig5",
         "Figure 5. Wrist angle required to keep the CM above the wrist",
-        &format!("For the observed shoulder and hip angles, the wrist angle that puts the CM exactly above the wrist, against the actual wrist angle. Required above actual: the gymnast leans back (under-balanced); below: forward (over-balanced).{}", synthetic_note(presses)),
+        &format!("For the observed shoulder and hip angles, the wrist angle that puts the CM exactly above the wrist, against the actual wrist angle (counterclockwise from the right horizontal). Required below actual: the CM is behind the wrist, the gymnast under-balanced (leaning backward); required above actual: the CM in front, over-balanced (leaning forward).{}", synthetic_note(presses)),
         &panels,
         3,
     )
 }
 
-fn torque_panel(title: &str, series: Vec<Series>) -> Panel {
-    banded_torque_panel(title, series, None)
-}
-
-/// `torque_panel`, with the film's 5-95 % band of the normalized shoulder torque shaded
-/// where the press has bands.
-fn banded_torque_panel(title: &str, series: Vec<Series>, p: Option<&StudiedPress>) -> Panel {
-    let bands = p.and_then(film_band).into_iter().collect();
+/// A panel of shoulder torque against shoulder angle, with the film's 5-95 % band where
+/// `banded` has bands, and the film's GHJF as a vertical line.
+fn torque_panel(
+    title: &str,
+    film: &Analysis,
+    series: Vec<Series>,
+    banded: Option<&StudiedPress>,
+) -> Panel {
+    let bands = banded.and_then(film_band).into_iter().collect();
     Panel::Lines(LinePanel {
         title: title.into(),
         x_label: SHOULDER_AXIS.into(),
@@ -269,12 +350,14 @@ fn banded_torque_panel(title: &str, series: Vec<Series>, p: Option<&StudiedPress
         x_range: SHOULDER_RANGE,
         series,
         reference_y: vec![0.0],
+        markers_x: vec![ghjf_line(film, Against::Shoulder)],
         bands,
         ..Default::default()
     })
 }
 
-/// The film's band of `T_shoulder_pct_planche` against the film's shoulder angle, IP to FP.
+/// The film's band of `T_shoulder_pct_planche` against the film's shoulder angle, IP to FP,
+/// in the press's colour.
 fn film_band(p: &StudiedPress) -> Option<BandArea> {
     let band = p.film_bands.as_ref()?.series("T_shoulder_pct_planche")?;
     let a = &p.study.film;
@@ -289,7 +372,7 @@ fn film_band(p: &StudiedPress) -> Option<BandArea> {
                 )
             })
             .collect(),
-        color: FILM,
+        color: "#777777",
     })
 }
 
@@ -302,35 +385,28 @@ fn band_note(presses: &[StudiedPress]) -> String {
 }
 
 /// The normalized shoulder torque of an analysis against its shoulder angle.
-fn torque_series(
+pub(crate) fn torque_series(
     label: impl Into<String>,
     a: &Analysis,
-    color: &'static str,
-    stroke: Stroke,
+    look: Look,
+    kind: Kind,
 ) -> Series {
-    Series::new(
-        label,
-        vs_shoulder(a, |x| x.shoulder_pct_planche),
-        color,
-        stroke,
-    )
+    curve(label, a, Against::Shoulder, look, kind, |x| {
+        x.shoulder_pct_planche
+    })
 }
 
-/// One series per hip variant, in their own colours, dashed and dotted in turn.
-fn variant_series(variants: &[handstand::study::HipVariant]) -> Vec<Series> {
+/// One series per hip variant, each with its variant's line style.
+fn variant_series(look: Look, variants: &[handstand::study::HipVariant]) -> Vec<Series> {
     variants
         .iter()
         .enumerate()
         .map(|(i, v)| {
             torque_series(
-                format!("simul {:.0}", v.reduction_deg),
+                format!("simul, pike {:.0} deg deeper", v.reduction_deg),
                 &v.analysis,
-                PALETTE[(2 + i) % PALETTE.len()],
-                if i % 2 == 0 {
-                    Stroke::Dashed
-                } else {
-                    Stroke::Dotted
-                },
+                look,
+                Kind::HipVariant(i),
             )
         })
         .collect()
@@ -340,19 +416,22 @@ fn fig6(presses: &[StudiedPress]) -> String {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
         .map(|p| {
-            banded_torque_panel(
+            let l = look(presses, p);
+            torque_panel(
                 &p.label,
+                &p.study.film,
                 vec![
-                    torque_series("film", &p.study.film, FILM, Stroke::Solid),
-                    torque_series("simul", &p.study.simulation, SIMUL, Stroke::Dashed),
+                    torque_series("film", &p.study.film, l, Kind::Film),
+                    torque_series("simul", &p.study.simulation, l, Kind::Simulation),
                 ],
                 Some(p),
             )
         })
         .collect();
     render_figure(
+        "fig6",
         "Figure 6. Shoulder joint torque, film and simulation",
-        &format!("Shoulder torque as a percentage of the torque that holds a planche (positive: the flexor effort of the planche), IP to FP.{}{}", band_note(presses), synthetic_note(presses)),
+        &format!("Shoulder torque as a percentage of the torque that holds a planche (positive: the flexor effort of the planche), IP to FP; film solid, simulation dashed.{}{}", band_note(presses), synthetic_note(presses)),
         &panels,
         3,
     )
@@ -362,17 +441,19 @@ fn fig7(presses: &[StudiedPress]) -> String {
     let panels: Vec<Panel> = least_piked(presses)
         .into_iter()
         .map(|p| {
+            let l = look(presses, p);
             let mut series = vec![
-                torque_series("film", &p.study.film, FILM, Stroke::Solid),
-                torque_series("simul", &p.study.simulation, SIMUL, Stroke::Solid),
+                torque_series("film", &p.study.film, l, Kind::Film),
+                torque_series("simul", &p.study.simulation, l, Kind::Simulation),
             ];
-            series.extend(variant_series(&p.study.hip_variants));
-            banded_torque_panel(&p.label, series, Some(p))
+            series.extend(variant_series(l, &p.study.hip_variants));
+            torque_panel(&p.label, &p.study.film, series, Some(p))
         })
         .collect();
     render_figure(
+        "fig7",
         "Figure 7. Effect of a deeper pike",
-        &format!("Shoulder torque of the film, of the simulation with similar body configurations (simul), and of simulations with the hip angle at GHJF smaller by the stated degrees, for the two completed presses with the largest hip angle at GHJF.{}{}", band_note(presses), synthetic_note(presses)),
+        &format!("Shoulder torque of the film (solid), of the simulation with similar body configurations (simul, dashed), and of simulations with the hip angle at GHJF smaller by the stated degrees (dotted), for the two completed presses with the largest hip angle at GHJF.{}{}", band_note(presses), synthetic_note(presses)),
         &panels,
         2,
     )
@@ -385,52 +466,28 @@ fn fig8(presses: &[StudiedPress]) -> Option<String> {
     }
     let mut panels = Vec::new();
     for p in failed {
-        let (f, s) = (&p.study.film, &p.study.simulation);
+        let (f, s, l) = (&p.study.film, &p.study.simulation, look(presses, p));
         panels.push(torque_panel(
             &format!("{}: shoulder torque (sjt)", p.label),
+            f,
             vec![
-                torque_series("sjt, film", f, FILM, Stroke::Solid),
-                torque_series("sjt, simul", s, FILM, Stroke::Dashed),
+                torque_series("sjt, film", f, l, Kind::Film),
+                torque_series("sjt, simul", s, l, Kind::Simulation),
             ],
+            None,
         ));
-        panels.push(Panel::Lines(LinePanel {
-            title: format!("{}: angular velocities", p.label),
-            x_label: SHOULDER_AXIS.into(),
-            y_label: "angular velocity (deg/s)".into(),
-            x_range: SHOULDER_RANGE,
-            series: vec![
-                Series::new(
-                    "tav, film",
-                    vs_shoulder(f, |x| x.omega_rad_s[1].to_degrees()),
-                    PALETTE[2],
-                    Stroke::Solid,
-                ),
-                Series::new(
-                    "tav, simul",
-                    vs_shoulder(s, |x| x.omega_rad_s[1].to_degrees()),
-                    PALETTE[2],
-                    Stroke::Dashed,
-                ),
-                Series::new(
-                    "leav, film",
-                    vs_shoulder(f, |x| x.omega_rad_s[2].to_degrees()),
-                    SIMUL,
-                    Stroke::Solid,
-                ),
-                Series::new(
-                    "leav, simul",
-                    vs_shoulder(s, |x| x.omega_rad_s[2].to_degrees()),
-                    SIMUL,
-                    Stroke::Dashed,
-                ),
-            ],
-            reference_y: vec![0.0],
-            ..Default::default()
-        }));
+        panels.push(segment_velocity_panel(
+            &format!("{}: angular velocities", p.label),
+            l,
+            f,
+            s,
+            Against::Shoulder,
+        ));
     }
     Some(render_figure(
+        "fig8",
         "Figure 8. The press that did not complete",
-        &format!("Shoulder joint torque (sjt) and angular velocity of the trunk (tav) and legs (leav), film and a simulation that completes the press to the handstand.{}", synthetic_note(presses)),
+        &format!("Shoulder joint torque (sjt) and angular velocity of the trunk (heavy, filled markers) and legs (light, open markers), film (solid) and a simulation that completes the press to the handstand (dashed).{}", synthetic_note(presses)),
         &panels,
         2,
     ))
@@ -455,26 +512,36 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
 
 /// Comparison figures of one film and its simulation (for `simulate --like`).
 pub fn comparison_figures(label: &str, film: &Analysis, sim: &Analysis) -> Vec<(String, String)> {
+    let l = look_at(0);
     let torque = torque_panel(
         label,
+        film,
         vec![
-            torque_series("film", film, FILM, Stroke::Solid),
-            torque_series("simul", sim, SIMUL, Stroke::Dashed),
+            torque_series("film", film, l, Kind::Film),
+            torque_series("simul", sim, l, Kind::Simulation),
         ],
+        None,
     );
     vec![
         (
             "angular_velocity.svg".into(),
             render_figure(
+                "angular-velocity",
                 "Trunk and leg angular velocity, film and simulation",
                 "",
-                &[velocity_panel(label, film, sim)],
+                &[velocity_panel(label, l, film, sim)],
                 1,
             ),
         ),
         (
             "shoulder_torque.svg".into(),
-            render_figure("Shoulder torque, film and simulation", "", &[torque], 1),
+            render_figure(
+                "shoulder-torque",
+                "Shoulder torque, film and simulation",
+                "",
+                &[torque],
+                1,
+            ),
         ),
     ]
 }
@@ -485,12 +552,14 @@ pub fn variant_figure(
     base: &Analysis,
     variants: &[handstand::study::HipVariant],
 ) -> String {
-    let mut series = vec![torque_series("simul", base, SIMUL, Stroke::Solid)];
-    series.extend(variant_series(variants));
+    let l = look_at(0);
+    let mut series = vec![torque_series("simul", base, l, Kind::Simulation)];
+    series.extend(variant_series(l, variants));
     render_figure(
+        "hip-variants",
         "Shoulder torque with a deeper pike",
         "Hip angle at GHJF smaller by the stated degrees, everything else equal.",
-        &[torque_panel(label, series)],
+        &[torque_panel(label, base, series, None)],
         1,
     )
 }

@@ -1,7 +1,9 @@
-//! The study report: one self-contained HTML page (inline CSS and SVG, no scripts, nothing
-//! fetched), readable offline and printable.
+//! The study report: one self-contained HTML page (inline CSS, SVG, data and script;
+//! nothing fetched), readable offline, printable, and readable with scripts off (only the
+//! explorer needs them). Fits a phone: tables scroll in their own box, figures scale.
 
 use crate::findings::Finding;
+use crate::format::fixed;
 use crate::svg::escape;
 use crate::tables::TableRow;
 use crate::StudiedPress;
@@ -42,18 +44,13 @@ fn methods(presses: &[StudiedPress], run: &RunInfo) -> String {
             ""
         };
     format!(
-        "<h2>Methods</h2><ul class=\"small\"><li>Analysis: {filter}.</li><li>Segment parameters: each subject file's table (Dempster 1955 as tabulated by Winter unless it names another), scaled to the subject; link lengths from the subject file or the median digitized distances.</li><li>Phases: IP and FP where the trunk and legs start and stop turning ({:.0} % of the peak angular speed, sustained for {} s, then back to the rest minimum); GHJF at the smallest hip angle between them{override_note}.</li>{simulation}<li>Signs: counterclockwise positive with the gymnast facing +x; the planche needs a clockwise shoulder torque, so a flexor effort is a positive percentage of the planche.</li></ul>",
+        "<h2 id=\"methods\">Methods</h2><ul class=\"small\"><li>Analysis: {filter}.</li><li>Segment parameters: each subject file's table (Dempster 1955 as tabulated by Winter unless it names another), scaled to the subject; link lengths from the subject file or the median digitized distances.</li><li>Phases: IP and FP where the trunk and legs start and stop turning ({:.0} % of the peak angular speed, sustained for {} s, then back to the rest minimum); GHJF at the smallest hip angle between them{override_note}.</li>{simulation}<li>Signs: counterclockwise positive with the gymnast facing +x; the planche needs a clockwise shoulder torque, so a flexor effort is a positive percentage of the planche.</li></ul>",
         100.0 * given.threshold,
         handstand::phases::MIN_MOVING_S
     )
 }
 
-const STYLE: &str = "body{font-family:Helvetica,Arial,sans-serif;max-width:1400px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}
-h1{font-size:1.7em;margin-bottom:.2em}h2{margin-top:1.6em;border-bottom:1px solid #ccc;padding-bottom:.2em}
-.synthetic{background:#fff3cd;border:1px solid #e0b000;padding:.7em 1em;border-radius:4px;font-weight:bold}
-table{border-collapse:collapse;margin:.6em 0;font-size:.92em}th,td{border:1px solid #ccc;padding:.3em .6em;text-align:right}
-th{background:#f3f3f3}td.l,th.l{text-align:left}.yes{color:#087a3a;font-weight:bold}.no{color:#b00020;font-weight:bold}
-figure{margin:1.2em 0}figure svg{max-width:100%;height:auto}.small{font-size:.88em;color:#555}code{background:#f4f4f4;padding:0 .2em}";
+const STYLE: &str = include_str!("report.css");
 
 fn paper_table(
     out: &mut String,
@@ -62,7 +59,7 @@ fn paper_table(
     presses: &[StudiedPress],
     digits: usize,
 ) {
-    let _ = write!(out, "<table><caption class=\"small\">{}</caption><tr><th class=\"l\"></th><th class=\"l\">unit</th>", escape(caption));
+    let _ = write!(out, "<div class=\"scroll\"><table><caption class=\"small\">{}</caption><tr><th class=\"l\"></th><th class=\"l\">unit</th>", escape(caption));
     for p in presses {
         let _ = write!(out, "<th>{}</th>", escape(&p.label));
     }
@@ -86,13 +83,22 @@ fn paper_table(
         );
         for ((f, s), i) in r.values.iter().zip(&r.intervals) {
             let band = i.map_or(String::new(), |(lo, hi)| {
-                format!(" <span class=\"small\">[{lo:.digits$}, {hi:.digits$}]</span>")
+                format!(
+                    " <span class=\"small\">[{}, {}]</span>",
+                    fixed(lo, digits),
+                    fixed(hi, digits)
+                )
             });
-            let _ = write!(out, "<td>{f:.digits$}{band} ({s:.digits$})</td>");
+            let _ = write!(
+                out,
+                "<td>{}{band} ({})</td>",
+                fixed(*f, digits),
+                fixed(*s, digits)
+            );
         }
         out.push_str("</tr>");
     }
-    out.push_str("</table>");
+    out.push_str("</table></div>");
 }
 
 pub fn report(
@@ -105,8 +111,8 @@ pub fn report(
 ) -> String {
     let mut out = String::with_capacity(1 << 20);
     let synthetic = presses.iter().any(|p| p.synthetic);
-    let _ = write!(out, "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>handstand study: press handstand biomechanics</title><style>{STYLE}</style></head><body>");
-    out.push_str("<h1>Press handstand study</h1>");
+    let _ = write!(out, "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>handstand study: press handstand biomechanics</title><style>{STYLE}</style></head><body>");
+    out.push_str("<h1>Press handstand study</h1><nav class=\"small\"><a href=\"#findings\">Findings</a> &middot; <a href=\"#table2\">Tables</a> &middot; <a href=\"#figures\">Figures</a> &middot; <a href=\"#explore\">Explore each press</a> &middot; <a href=\"#questions\">Open questions</a> &middot; <a href=\"#methods\">Methods</a></nav>");
     let _ = write!(out, "<p class=\"small\">handstand {} &middot; the model of Prassas (1988), <i>Biomechanical Model of the Press Handstand in Gymnastics</i>, Int. J. Sport Biomech. 4:326-341 &middot; {} press(es) &middot; computed in {:.0} ms</p>", run.version, presses.len(), run.elapsed_ms);
     if synthetic {
         let ids: Vec<&str> = presses
@@ -137,7 +143,7 @@ pub fn report(
     };
     let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
 
-    out.push_str("<h2>Findings of the paper, checked</h2><table><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th></tr>");
+    out.push_str("<h2 id=\"findings\">Findings of the paper, checked</h2><div class=\"scroll\"><table><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th></tr>");
     for f in findings {
         let (class, word) = if f.reproduced {
             ("yes", "yes")
@@ -146,9 +152,9 @@ pub fn report(
         };
         let _ = write!(out, "<tr><td class=\"l\">{}</td><td class=\"l small\">{}</td><td class=\"{class}\">{word}</td></tr>", escape(f.claim), escape(&f.measured));
     }
-    out.push_str("</table>");
+    out.push_str("</table></div>");
 
-    out.push_str("<h2>Table 2. Temporal results</h2>");
+    out.push_str("<h2 id=\"table2\">Table 2. Temporal results</h2>");
     paper_table(
         &mut out,
         "Film, with the simulation in parentheses, as the paper prints them.",
@@ -159,31 +165,38 @@ pub fn report(
     out.push_str("<h2>Table 1. Selected parameters</h2>");
     paper_table(&mut out, "Joint angles (JA) in degrees; CM position: degrees from the right horizontal, counterclockwise (90 = above the wrist). Film (simulation).", table1, presses, 1);
 
-    out.push_str("<h2>Figures</h2>");
+    out.push_str("<h2 id=\"figures\">Figures</h2><p class=\"small\">One colour and marker per press, one line style per kind of curve, in every figure and the explorer; where a figure shows both segments, the trunk is the heavy line with filled markers and the legs the light line with open markers. A ring marks each curve's GHJF.</p>");
+    let _ = write!(
+        out,
+        "<figure class=\"key\">{}</figure>",
+        crate::svg::render_key("figure-key", &crate::style::key(presses), 900.0)
+    );
     for (name, svg) in figures {
         let _ = write!(out, "<figure>{svg}<figcaption class=\"small\">File: <code>figures/{}</code></figcaption></figure>", escape(name));
     }
 
+    out.push_str(&crate::explorer::section(presses));
+
     out.push_str(&crate::optimal::section(presses));
 
-    out.push_str("<h2>Each press</h2><table><tr><th class=\"l\">press</th><th>mass (kg)</th><th>planche torque (N m)</th><th>peak shoulder film (% planche)</th><th>peak simul</th><th>max |CM x| (cm)</th><th class=\"l\">files</th><th class=\"l\">warnings</th></tr>");
+    out.push_str("<h2>Each press</h2><div class=\"scroll\"><table><tr><th class=\"l\">press</th><th>mass (kg)</th><th>planche torque (N m)</th><th>peak shoulder film (% planche)</th><th>peak simul</th><th>max |CM x| (cm)</th><th class=\"l\">files</th><th class=\"l\">warnings</th></tr>");
     for p in presses {
         let (f, s) = (&p.study.film, &p.study.simulation);
         let _ = write!(
             out,
-            "<tr><td class=\"l\">{}{}</td><td>{:.1}</td><td>{:.1}</td><td>{:.0}</td><td>{:.0}</td><td>{:.1}</td><td class=\"l\"><a href=\"{id}/film/summary.json\">film</a>, <a href=\"{id}/simulation/summary.json\">simulation</a> (<code>timeseries.csv</code> beside each)</td><td class=\"l small\">{}</td></tr>",
+            "<tr><td class=\"l\">{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\"><a href=\"{id}/film/summary.json\">film</a>, <a href=\"{id}/simulation/summary.json\">simulation</a> (<code>timeseries.csv</code> beside each)</td><td class=\"l small\">{}</td></tr>",
             escape(&p.label),
             if p.synthetic && !p.label.to_ascii_lowercase().contains("synthetic") { " <b>(synthetic)</b>" } else { "" },
-            f.model.total_mass_kg(),
-            f.planche_torque_nm,
-            f.shoulder_peak().pct_planche,
-            s.shoulder_peak().pct_planche,
-            100.0 * f.max_cm_horizontal_m(),
+            fixed(f.model.total_mass_kg(), 1),
+            fixed(f.planche_torque_nm, 1),
+            fixed(f.shoulder_peak().pct_planche, 0),
+            fixed(s.shoulder_peak().pct_planche, 0),
+            fixed(100.0 * f.max_cm_horizontal_m(), 1),
             escape(&f.warnings.join("; ")),
             id = escape(&p.id)
         );
     }
-    out.push_str("</table>");
+    out.push_str("</table></div>");
 
     out.push_str(&methods(presses, run));
     out.push_str("</body></html>");

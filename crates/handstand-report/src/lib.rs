@@ -1,10 +1,13 @@
 //! Figures and reports of handstand: SVG plots a biomechanist can put in a paper and one
 //! self-contained HTML report a coach can open. Renders to strings; writes no files.
 
+pub mod explorer;
 pub mod figures;
 pub mod findings;
+pub mod format;
 pub mod html;
 pub mod optimal;
+pub mod style;
 pub mod svg;
 pub mod tables;
 

@@ -2,29 +2,14 @@
 //! effort against the film and the paper-style simulation, and what more hip flexibility
 //! would buy.
 
-use crate::svg::{escape, render_figure, LinePanel, Panel, Series, Stroke, PALETTE};
+use crate::figures::torque_series;
+use crate::format::{fixed, signed};
+use crate::style::{look, Kind};
+use crate::svg::{escape, render_figure, LinePanel, Marker, Panel, Series};
 use crate::{press, StudiedPress};
 use handstand::analysis::Analysis;
 use handstand::study::{OptimalAnswers, FLEXIBILITY_LIMITS_DEG};
 use std::fmt::Write;
-
-const FILM: &str = PALETTE[0];
-const SIMUL: &str = PALETTE[1];
-const OPTIMAL: &str = PALETTE[2];
-
-/// Shoulder torque (% of planche) against shoulder angle, IP to FP.
-fn torque(label: &str, a: &Analysis, color: &'static str, stroke: Stroke) -> Series {
-    let p = press(a);
-    Series::new(
-        label,
-        a.frames[p.ip..=p.fp]
-            .iter()
-            .map(|f| (f.shoulder_angle_rad.to_degrees(), f.shoulder_pct_planche))
-            .collect(),
-        color,
-        stroke,
-    )
-}
 
 fn answered(presses: &[StudiedPress]) -> Vec<(&StudiedPress, &OptimalAnswers)> {
     presses
@@ -42,24 +27,28 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
     let panels: Vec<Panel> = done
         .iter()
         .map(|(p, o)| {
+            let l = look(presses, p);
+            let g = &p.study.film.frames[press(&p.study.film).ghjf];
             Panel::Lines(LinePanel {
                 title: p.label.clone(),
                 x_label: "shoulder joint angle (deg)".into(),
                 y_label: "shoulder torque (% of planche)".into(),
                 x_range: Some((0.0, 200.0)),
                 series: vec![
-                    torque("film", &p.study.film, FILM, Stroke::Solid),
-                    torque("simul", &p.study.simulation, SIMUL, Stroke::Dashed),
-                    torque("optimal", &o.optimal, OPTIMAL, Stroke::Dotted),
+                    torque_series("film", &p.study.film, l, Kind::Film),
+                    torque_series("simul", &p.study.simulation, l, Kind::Simulation),
+                    torque_series("optimal", &o.optimal, l, Kind::Optimal),
                 ],
                 reference_y: vec![0.0],
+                markers_x: vec![(g.shoulder_angle_rad.to_degrees(), "GHJF (film)".into())],
                 ..Default::default()
             })
         })
         .collect();
     let torque_fig = render_figure(
+        "fig9",
         "Figure 9. The press of least effort",
-        "Shoulder torque of the film, of the paper-style simulation (simul) and of the effort-optimal press (optimal: from the film's IP to the handstand in the film's time, no deeper pike than the film's, GHJF when the optimization chooses, the CM held above the wrist). Model output for SYNTHETIC presses, not measurements.",
+        "Shoulder torque of the film (solid), of the paper-style simulation (simul, dashed) and of the effort-optimal press (optimal, dash-dot: from the film's IP to the handstand in the film's time, no deeper pike than the film's, GHJF when the optimization chooses, the CM held above the wrist). Model output for SYNTHETIC presses, not measurements.",
         &panels,
         3,
     );
@@ -69,24 +58,26 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
         y_label: "peak shoulder torque (% of planche)".into(),
         series: done
             .iter()
-            .enumerate()
-            .map(|(i, (p, o))| {
+            .map(|(p, o)| {
+                let l = look(presses, p);
                 Series::new(
                     p.label.clone(),
                     o.flexibility
                         .iter()
                         .map(|f| (f.hip_min_deg, f.peak_pct_planche))
                         .collect(),
-                    PALETTE[i % PALETTE.len()],
-                    Stroke::Solid,
+                    l.color,
+                    Kind::Optimal.stroke(),
                 )
+                .with_marker(Marker::filled(l.shape))
             })
             .collect(),
         ..Default::default()
     });
     let sweep_fig = render_figure(
+        "fig10",
         "Figure 10. What more hip flexibility buys",
-        "Largest |shoulder torque| of the effort-optimal press from the film's IP to the handstand in the film's time when the hip may flex down to H_min (a smaller H_min: a more flexible gymnast), the GHJF share kept at the optimum's. Model output.",
+        "Largest |shoulder torque| of the effort-optimal press (dash-dot, one colour and marker per press) from the film's IP to the handstand in the film's time when the hip may flex down to H_min (a smaller H_min: a more flexible gymnast), the GHJF share kept at the optimum's. Model output.",
         &[sweep],
         1,
     );
@@ -101,7 +92,8 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
             _ => None,
         })
         .map(|(p, s)| {
-            let largest = |a: &Analysis, color, stroke, label: &str| {
+            let l = look(presses, p);
+            let largest = |a: &Analysis, kind: Kind, label: &str| {
                 let u = handstand::strength::utilisation_series(a, &s.capacities);
                 let pr = press(a);
                 let t0 = a.frames[pr.ip].time_s;
@@ -115,17 +107,19 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
                             )
                         })
                         .collect(),
-                    color,
-                    stroke,
+                    l.color,
+                    kind.stroke(),
                 )
+                .with_marker(Marker::filled(l.shape))
+                .with_ghjf(pr.ghjf - pr.ip)
             };
             Panel::Lines(LinePanel {
                 title: p.label.clone(),
                 x_label: "time from IP (s)".into(),
                 y_label: "largest utilisation (demand / capacity)".into(),
                 series: vec![
-                    largest(&p.study.film, FILM, Stroke::Solid, "film"),
-                    largest(&s.best, OPTIMAL, Stroke::Dotted, "best press"),
+                    largest(&p.study.film, Kind::Film, "film"),
+                    largest(&s.best, Kind::Optimal, "best press"),
                 ],
                 reference_y: vec![1.0],
                 ..Default::default()
@@ -136,6 +130,7 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
         out.push((
             "fig11_utilisation.svg".into(),
             render_figure(
+                "fig11",
                 "Figure 11. Strength or coordination?",
                 "The largest of the shoulder and hip joints' demand / capacity (flexion and extension, the example capacities of examples/capacity.toml, an estimate) for the press that did not complete and for the press from its IP to the handstand in its time that keeps that largest value smallest. Above 1: beyond capacity. Model output.",
                 &utilisation,
@@ -156,30 +151,30 @@ fn per_ten_degrees(o: &OptimalAnswers) -> Option<f64> {
 /// The section's HTML: the comparison table, the flexibility table, and the presses whose
 /// questions could not be answered, with why.
 pub fn section(presses: &[StudiedPress]) -> String {
-    let mut out = String::from("<h2>The paper's open questions</h2><p>Prassas asks which coordination of shoulder and hip needs the least shoulder effort, and whether a hip flexion larger than the 5-10&deg; he simulated would reduce the shoulder torque substantially. Each press is optimized: the path of shoulder and hip angles from the film's IP to the handstand in the film's time that needs the least effort J = &int;(T<sub>wrist</sub>&sup2; + T<sub>shoulder</sub>&sup2; + T<sub>hip</sub>&sup2;)/T<sub>planche</sub>&sup2; dt, with the CM held above the wrist, the shoulders never going back, the pike closing then opening, and no deeper pike than the film's (<code>handstand optimize</code>). Model output, not measurements.</p>");
+    let mut out = String::from("<h2 id=\"questions\">The paper's open questions</h2><p>Prassas asks which coordination of shoulder and hip needs the least shoulder effort, and whether a hip flexion larger than the 5-10&deg; he simulated would reduce the shoulder torque substantially. Each press is optimized: the path of shoulder and hip angles from the film's IP to the handstand in the film's time that needs the least effort J = &int;(T<sub>wrist</sub>&sup2; + T<sub>shoulder</sub>&sup2; + T<sub>hip</sub>&sup2;)/T<sub>planche</sub>&sup2; dt, with the CM held above the wrist, the shoulders never going back, the pike closing then opening, and no deeper pike than the film's (<code>handstand optimize</code>). Model output, not measurements.</p>");
     let done = answered(presses);
     if !done.is_empty() {
-        out.push_str("<table><tr><th class=\"l\">press</th><th>peak film (% planche)</th><th>peak simul</th><th>peak optimal</th><th>impulse film (N m s)</th><th>impulse simul</th><th>impulse optimal</th><th>GHJF share film (%)</th><th>simul</th><th>optimal</th><th>effort J optimal (s)</th></tr>");
+        out.push_str("<div class=\"scroll\"><table><tr><th class=\"l\">press</th><th>peak film (% planche)</th><th>peak simul</th><th>peak optimal</th><th>impulse film (N m s)</th><th>impulse simul</th><th>impulse optimal</th><th>GHJF share film (%)</th><th>simul</th><th>optimal</th><th>effort J optimal (s)</th></tr>");
         for (p, o) in &done {
             let share = |a: &Analysis| a.timing.pct_ip_to_ghjf.unwrap_or(f64::NAN);
             let _ = write!(
                 out,
-                "<tr><td class=\"l\">{}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.0}</td><td>{:.3}</td></tr>",
+                "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 escape(&p.label),
-                p.study.film.shoulder_peak().pct_planche,
-                p.study.simulation.shoulder_peak().pct_planche,
-                o.optimal.shoulder_peak().pct_planche,
-                p.study.film.shoulder_impulse_nms(),
-                p.study.simulation.shoulder_impulse_nms(),
-                o.optimal.shoulder_impulse_nms(),
-                share(&p.study.film),
-                share(&p.study.simulation),
-                100.0 * o.ghjf_share,
-                o.effort
+                fixed(p.study.film.shoulder_peak().pct_planche, 0),
+                fixed(p.study.simulation.shoulder_peak().pct_planche, 0),
+                fixed(o.optimal.shoulder_peak().pct_planche, 0),
+                fixed(p.study.film.shoulder_impulse_nms(), 0),
+                fixed(p.study.simulation.shoulder_impulse_nms(), 0),
+                fixed(o.optimal.shoulder_impulse_nms(), 0),
+                fixed(share(&p.study.film), 0),
+                fixed(share(&p.study.simulation), 0),
+                fixed(100.0 * o.ghjf_share, 0),
+                fixed(o.effort, 3)
             );
         }
-        out.push_str("</table>");
-        out.push_str("<table><caption class=\"small\">Peak |shoulder torque| (% of planche) of the effort-optimal press within the hip flexibility limit H_min, and its change per 10&deg; of extra flexion (a negative change: extra flexion lowers the peak).</caption><tr><th class=\"l\">press</th>");
+        out.push_str("</table></div>");
+        out.push_str("<div class=\"scroll\"><table><caption class=\"small\">Peak |shoulder torque| (% of planche) of the effort-optimal press within the hip flexibility limit H_min, and its change per 10&deg; of extra flexion (a negative change: extra flexion lowers the peak).</caption><tr><th class=\"l\">press</th>");
         for h in FLEXIBILITY_LIMITS_DEG {
             let _ = write!(out, "<th>H_min {h:.0}&deg;</th>");
         }
@@ -189,7 +184,7 @@ pub fn section(presses: &[StudiedPress]) -> String {
             for h in FLEXIBILITY_LIMITS_DEG {
                 match o.flexibility.iter().find(|f| f.hip_min_deg == h) {
                     Some(f) => {
-                        let _ = write!(out, "<td>{:.1}</td>", f.peak_pct_planche);
+                        let _ = write!(out, "<td>{}</td>", fixed(f.peak_pct_planche, 1));
                     }
                     None => out.push_str("<td>-</td>"),
                 }
@@ -198,10 +193,10 @@ pub fn section(presses: &[StudiedPress]) -> String {
             let _ = write!(
                 out,
                 "<td>{}</td></tr>",
-                per_ten_degrees(o).map_or("-".into(), |d| format!("{:+.1}", -d))
+                per_ten_degrees(o).map_or("-".into(), |d| signed(-d, 1))
             );
         }
-        out.push_str("</table>");
+        out.push_str("</table></div>");
     }
     for p in presses {
         match &p.strength {

@@ -1,6 +1,8 @@
 //! A small SVG plotting kit: line panels with "nice" axes and legends, stick-figure panels,
-//! arranged in a grid. Consistent styling for every figure of a report.
+//! arranged in a grid. Consistent styling for every figure of a report. Every id a figure
+//! defines starts with the figure's own id, so figures inlined in one page never share one.
 
+use crate::format::fixed;
 use std::fmt::Write;
 
 /// Okabe-Ito colours: distinguishable with the common colour-vision deficiencies.
@@ -10,12 +12,15 @@ pub const PALETTE: [&str; 7] = [
 
 const PANEL_W: f64 = 440.0;
 const PANEL_H: f64 = 330.0;
+/// A stick-figure sequence spans the width of three panels.
+const WIDE_W: f64 = 3.0 * PANEL_W;
+const WIDE_H: f64 = 300.0;
 const MARGIN_L: f64 = 64.0;
 const MARGIN_R: f64 = 16.0;
 const MARGIN_T: f64 = 34.0;
-/// Width a legend row may take from the plot's left edge.
-const LEGEND_W: f64 = PANEL_W - MARGIN_L - 8.0;
 const FONT: &str = "font-family=\"Helvetica, Arial, sans-serif\"";
+/// Markers along a curve (besides its GHJF ring).
+const MARKERS_PER_CURVE: usize = 6;
 
 /// How a line is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -23,6 +28,48 @@ pub enum Stroke {
     Solid,
     Dashed,
     Dotted,
+    SparseDotted,
+    DashDot,
+    DashDotDot,
+}
+
+impl Stroke {
+    /// The SVG `stroke-dasharray` of the style ("" for solid).
+    pub fn dasharray(self) -> &'static str {
+        match self {
+            Stroke::Solid => "",
+            Stroke::Dashed => "7 4",
+            Stroke::Dotted => "2 3",
+            Stroke::SparseDotted => "2 7",
+            Stroke::DashDot => "10 3 2 3",
+            Stroke::DashDotDot => "10 3 2 3 2 3",
+        }
+    }
+}
+
+/// A marker's outline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    Circle,
+    Square,
+    Triangle,
+    Diamond,
+    TriangleDown,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Marker {
+    pub shape: Shape,
+    pub filled: bool,
+}
+
+impl Marker {
+    pub fn filled(shape: Shape) -> Self {
+        Marker {
+            shape,
+            filled: true,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -31,6 +78,11 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     pub color: &'static str,
     pub stroke: Stroke,
+    pub width: f64,
+    /// Drawn at a few places along the curve, so curves differ without colour.
+    pub marker: Option<Marker>,
+    /// Index into `points` of the curve's GHJF, ringed.
+    pub ghjf: Option<usize>,
 }
 
 impl Series {
@@ -45,6 +97,73 @@ impl Series {
             points,
             color,
             stroke,
+            width: 1.8,
+            marker: None,
+            ghjf: None,
+        }
+    }
+
+    pub fn with_marker(mut self, marker: Marker) -> Self {
+        self.marker = Some(marker);
+        self
+    }
+
+    pub fn with_width(mut self, width: f64) -> Self {
+        self.width = width;
+        self
+    }
+
+    pub fn with_ghjf(mut self, index: usize) -> Self {
+        self.ghjf = Some(index);
+        self
+    }
+
+    fn legend_item(&self) -> LegendItem {
+        LegendItem {
+            label: self.label.clone(),
+            color: self.color,
+            stroke: Some(self.stroke),
+            width: self.width,
+            marker: self.marker,
+        }
+    }
+}
+
+/// One legend entry: a line sample (with the curve's marker), or with no stroke the GHJF
+/// ring.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LegendItem {
+    pub label: String,
+    pub color: &'static str,
+    pub stroke: Option<Stroke>,
+    pub width: f64,
+    pub marker: Option<Marker>,
+}
+
+impl LegendItem {
+    pub fn line(label: impl Into<String>, color: &'static str, stroke: Stroke, width: f64) -> Self {
+        LegendItem {
+            label: label.into(),
+            color,
+            stroke: Some(stroke),
+            width,
+            marker: None,
+        }
+    }
+
+    pub fn with_marker(mut self, marker: Marker) -> Self {
+        self.marker = Some(marker);
+        self
+    }
+
+    /// The ring that marks each curve's GHJF.
+    pub fn ghjf() -> Self {
+        LegendItem {
+            label: "GHJF of the curve".into(),
+            color: "#000000",
+            stroke: None,
+            width: 1.5,
+            marker: None,
         }
     }
 }
@@ -66,6 +185,16 @@ pub struct LinePanel {
     pub bands: Vec<BandArea>,
 }
 
+impl LinePanel {
+    fn legend_items(&self) -> Vec<LegendItem> {
+        let mut items: Vec<LegendItem> = self.series.iter().map(Series::legend_item).collect();
+        if self.series.iter().any(|s| s.ghjf.is_some()) {
+            items.push(LegendItem::ghjf());
+        }
+        items
+    }
+}
+
 /// A shaded band: (x, lower y, upper y) points, drawn as a translucent area.
 #[derive(Clone, Debug)]
 pub struct BandArea {
@@ -73,27 +202,72 @@ pub struct BandArea {
     pub color: &'static str,
 }
 
-/// A stick figure: joint positions (x, y) in metres, drawn as connected segments.
+/// A stick figure: joint positions (x, y) in metres, drawn as connected segments, wrist
+/// first.
 #[derive(Clone, Debug)]
 pub struct Stick {
     pub joints: Vec<(f64, f64)>,
     pub color: &'static str,
     pub stroke: Stroke,
     pub width: f64,
+    /// A head drawn beyond the shoulder, in line with the trunk (joints 1 and 2).
+    pub head: bool,
+    /// A label above the figure (IP, GHJF, FP).
+    pub label: Option<String>,
 }
+
+/// Radius of the drawn head and its centre's distance beyond the shoulder (m): a schematic
+/// head, no marker measured it.
+const HEAD_R_M: f64 = 0.10;
+const HEAD_OFFSET_M: f64 = 0.13;
 
 #[derive(Clone, Debug, Default)]
 pub struct StickPanel {
     pub title: String,
     pub sticks: Vec<Stick>,
-    /// Legend entries (label, colour, stroke).
-    pub legend: Vec<(String, &'static str, Stroke)>,
+    pub legend: Vec<LegendItem>,
+    /// Spans three panels (a sequence spread left to right).
+    pub wide: bool,
+}
+
+impl StickPanel {
+    /// (width, height) in px before the legend.
+    fn size(&self) -> (f64, f64) {
+        if self.wide {
+            (WIDE_W, WIDE_H)
+        } else {
+            (PANEL_W, PANEL_H)
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
 pub enum Panel {
     Lines(LinePanel),
     Sticks(StickPanel),
+}
+
+impl Panel {
+    fn width(&self) -> f64 {
+        match self {
+            Panel::Sticks(s) => s.size().0,
+            Panel::Lines(_) => PANEL_W,
+        }
+    }
+
+    fn height(&self) -> f64 {
+        match self {
+            Panel::Sticks(s) => s.size().1,
+            Panel::Lines(_) => PANEL_H,
+        }
+    }
+
+    fn legend_items(&self) -> Vec<LegendItem> {
+        match self {
+            Panel::Lines(l) => l.legend_items(),
+            Panel::Sticks(s) => s.legend.clone(),
+        }
+    }
 }
 
 /// Escapes text for SVG and HTML.
@@ -127,12 +301,7 @@ fn fmt_tick(v: f64, step: f64) -> String {
     } else {
         (-step.log10().floor()) as usize
     };
-    let s = format!("{v:.decimals$}");
-    if s == "-0" {
-        "0".into()
-    } else {
-        s
-    }
+    fixed(v, decimals)
 }
 
 /// Range of the data, padded by 4 % on each side; ticks fall inside it.
@@ -152,30 +321,65 @@ fn auto_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn dash(stroke: Stroke) -> &'static str {
-    match stroke {
-        Stroke::Solid => "",
-        Stroke::Dashed => " stroke-dasharray=\"7 4\"",
-        Stroke::Dotted => " stroke-dasharray=\"2 3\"",
+fn dash(stroke: Stroke) -> String {
+    match stroke.dasharray() {
+        "" => String::new(),
+        d => format!(" stroke-dasharray=\"{d}\""),
     }
+}
+
+/// Writes a marker of half-size `r` centred at (x, y).
+fn marker(out: &mut String, x: f64, y: f64, m: Marker, color: &str, r: f64) {
+    let fill = if m.filled { color } else { "white" };
+    let paint = format!("fill=\"{fill}\" stroke=\"{color}\" stroke-width=\"1.3\"");
+    let _ = match m.shape {
+        Shape::Circle => write!(
+            out,
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{r:.1}\" {paint}/>"
+        ),
+        Shape::Square => write!(
+            out,
+            "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" {paint}/>",
+            x - 0.9 * r,
+            y - 0.9 * r,
+            1.8 * r,
+            1.8 * r
+        ),
+        Shape::Triangle | Shape::TriangleDown | Shape::Diamond => {
+            let pts: Vec<(f64, f64)> = match m.shape {
+                Shape::Triangle => vec![(0.0, -1.2), (1.1, 0.8), (-1.1, 0.8)],
+                Shape::TriangleDown => vec![(0.0, 1.2), (1.1, -0.8), (-1.1, -0.8)],
+                _ => vec![(0.0, -1.25), (1.0, 0.0), (0.0, 1.25), (-1.0, 0.0)],
+            };
+            let pts: Vec<String> = pts
+                .iter()
+                .map(|(dx, dy)| format!("{:.1},{:.1}", x + r * dx, y + r * dy))
+                .collect();
+            write!(out, "<polygon points=\"{}\" {paint}/>", pts.join(" "))
+        }
+    };
+}
+
+/// The ring around a curve's GHJF point.
+fn ghjf_ring(out: &mut String, x: f64, y: f64) {
+    let _ = write!(out, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"6.5\" fill=\"none\" stroke=\"#000\" stroke-width=\"1.5\"/>");
 }
 
 /// Room for one legend entry: the line sample, a gap, the label at ~6.6 px a character of
 /// 11 px Helvetica, and spacing.
 fn legend_item_width(label: &str) -> f64 {
-    40.0 + 6.6 * label.chars().count() as f64
+    44.0 + 6.6 * label.chars().count() as f64
 }
 
-/// Writes the legend rows below a panel's plot area; returns nothing, advances no state.
 /// Where each legend entry goes: (x offset from the legend's left edge, row), wrapping rows
-/// at `LEGEND_W`.
-fn legend_layout(items: &[(String, &'static str, Stroke)]) -> Vec<(f64, usize)> {
+/// at `width`.
+fn legend_layout(items: &[LegendItem], width: f64) -> Vec<(f64, usize)> {
     let (mut x, mut row) = (0.0, 0);
     items
         .iter()
-        .map(|(label, _, _)| {
-            let w = legend_item_width(label);
-            if x > 0.0 && x + w > LEGEND_W {
+        .map(|item| {
+            let w = legend_item_width(&item.label);
+            if x > 0.0 && x + w > width {
                 x = 0.0;
                 row += 1;
             }
@@ -186,20 +390,42 @@ fn legend_layout(items: &[(String, &'static str, Stroke)]) -> Vec<(f64, usize)> 
         .collect()
 }
 
-/// Writes the legend with its first row's baseline at (x0, y0).
-fn legend(out: &mut String, x0: f64, y0: f64, items: &[(String, &'static str, Stroke)]) {
-    for ((label, color, stroke), (dx, row)) in items.iter().zip(legend_layout(items)) {
+/// Writes the legend with its first row's baseline at (x0, y0), rows wrapping at `width`.
+fn legend(out: &mut String, x0: f64, y0: f64, width: f64, items: &[LegendItem]) {
+    for (item, (dx, row)) in items.iter().zip(legend_layout(items, width)) {
         let (x, y) = (x0 + dx, y0 + 16.0 * row as f64);
+        match item.stroke {
+            Some(stroke) => {
+                let _ = write!(
+                    out,
+                    "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{}\" stroke-width=\"{}\"{}/>",
+                    x, y - 4.0, x + 26.0, y - 4.0, item.color, item.width, dash(stroke)
+                );
+                if let Some(m) = item.marker {
+                    marker(out, x + 13.0, y - 4.0, m, item.color, 3.6);
+                }
+            }
+            None => ghjf_ring(out, x + 13.0, y - 4.0),
+        }
         let _ = write!(
             out,
-            "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"{color}\" stroke-width=\"2\"{}/><text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" {FONT}>{}</text>",
-            x, y - 4.0, x + 22.0, y - 4.0, dash(*stroke), x + 27.0, y, escape(label)
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" {FONT}>{}</text>",
+            x + 31.0,
+            y,
+            escape(&item.label)
         );
     }
 }
 
-fn legend_rows(items: &[(String, &'static str, Stroke)]) -> usize {
-    legend_layout(items).last().map_or(0, |(_, row)| row + 1)
+fn legend_rows(items: &[LegendItem], width: f64) -> usize {
+    legend_layout(items, width)
+        .last()
+        .map_or(0, |(_, row)| row + 1)
+}
+
+/// Width a panel's legend rows may take from the plot's left edge.
+fn legend_width(panel_w: f64) -> f64 {
+    panel_w - MARGIN_L - 8.0
 }
 
 fn panel_title(out: &mut String, ox: f64, oy: f64, title: &str) {
@@ -212,7 +438,23 @@ fn panel_title(out: &mut String, ox: f64, oy: f64, title: &str) {
     );
 }
 
-fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f64) {
+/// Indices of `n` points at which to draw a curve's markers, spread evenly and shifted by
+/// the curve's place so that markers of overlapping curves do not sit on each other.
+fn marker_indices(len: usize, place: usize) -> Vec<usize> {
+    if len == 0 {
+        return Vec::new();
+    }
+    let shift = 0.5 + 0.17 * (place % 5) as f64;
+    (0..MARKERS_PER_CURVE)
+        .map(|j| {
+            let f = (j as f64 + shift) / MARKERS_PER_CURVE as f64;
+            ((f * len as f64) as usize).min(len - 1)
+        })
+        .collect()
+}
+
+/// Draws a line panel; `clip` is the id of its clip path, unique in the page.
+fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f64, clip: &str) {
     let plot_w = PANEL_W - MARGIN_L - MARGIN_R;
     let plot_h = PANEL_H - MARGIN_T - 46.0 - legend_space;
     let (x0, x1) = p
@@ -233,8 +475,8 @@ fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f
     });
     let sx = |x: f64| ox + MARGIN_L + (x - x0) / (x1 - x0) * plot_w;
     let sy = |y: f64| oy + MARGIN_T + (1.0 - (y - y0) / (y1 - y0)) * plot_h;
+    let inside = |x: f64, y: f64| x >= x0 && x <= x1 && y >= y0 && y <= y1;
     panel_title(out, ox, oy, &p.title);
-    let clip = format!("clip{}", out.len());
     let _ = write!(out, "<clipPath id=\"{clip}\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{plot_w:.1}\" height=\"{plot_h:.1}\"/></clipPath>", sx(x0), sy(y1));
     let xt = nice_ticks(x0, x1);
     let yt = nice_ticks(y0, y1);
@@ -253,7 +495,7 @@ fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f
     }
     for (x, label) in &p.markers_x {
         if *x > x0 && *x < x1 {
-            let _ = write!(out, "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{2:.1}\" stroke=\"#999\" stroke-dasharray=\"3 3\"/><text x=\"{3:.1}\" y=\"{4:.1}\" font-size=\"10\" fill=\"#555\" {FONT}>{5}</text>", sx(*x), sy(y0), sy(y1), sx(*x) + 3.0, sy(y1) + 11.0, escape(label));
+            let _ = write!(out, "<line x1=\"{0:.1}\" y1=\"{1:.1}\" x2=\"{0:.1}\" y2=\"{2:.1}\" stroke=\"#777\" stroke-dasharray=\"3 3\"/><text x=\"{3:.1}\" y=\"{4:.1}\" font-size=\"10\" fill=\"#444\" {FONT}>{5}</text>", sx(*x), sy(y0), sy(y1), sx(*x) + 3.0, sy(y1) + 11.0, escape(label));
         }
     }
     for b in &p.bands {
@@ -276,14 +518,15 @@ fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f
             let _ = write!(out, "<polygon points=\"{}\" fill=\"{}\" fill-opacity=\"0.22\" stroke=\"none\" clip-path=\"url(#{clip})\"/>", ring.join(" "), b.color);
         }
     }
-    for s in &p.series {
-        let mut d = String::with_capacity(s.points.len() * 14);
-        for (i, (x, y)) in s
+    for (place, s) in p.series.iter().enumerate() {
+        let finite: Vec<(f64, f64)> = s
             .points
             .iter()
+            .copied()
             .filter(|q| q.0.is_finite() && q.1.is_finite())
-            .enumerate()
-        {
+            .collect();
+        let mut d = String::with_capacity(finite.len() * 14);
+        for (i, (x, y)) in finite.iter().enumerate() {
             let _ = write!(
                 d,
                 "{}{:.1},{:.1}",
@@ -292,7 +535,20 @@ fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f
                 sy(*y)
             );
         }
-        let _ = write!(out, "<path d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\" stroke-linejoin=\"round\"{} clip-path=\"url(#{clip})\"/>", s.color, dash(s.stroke));
+        let _ = write!(out, "<path d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" stroke-linejoin=\"round\"{} clip-path=\"url(#{clip})\"/>", s.color, s.width, dash(s.stroke));
+        if let Some(m) = s.marker {
+            for k in marker_indices(finite.len(), place) {
+                let (x, y) = finite[k];
+                if inside(x, y) {
+                    marker(out, sx(x), sy(y), m, s.color, 3.4);
+                }
+            }
+        }
+        if let Some((x, y)) = s.ghjf.and_then(|k| s.points.get(k).copied()) {
+            if x.is_finite() && y.is_finite() && inside(x, y) {
+                ghjf_ring(out, sx(x), sy(y));
+            }
+        }
     }
     let _ = write!(out, "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{plot_w:.1}\" height=\"{plot_h:.1}\" fill=\"none\" stroke=\"#333\"/>", sx(x0), sy(y1));
     let _ = write!(
@@ -304,18 +560,30 @@ fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f
     );
     let (lx, ly) = (ox + 16.0, sy(y1) + plot_h / 2.0);
     let _ = write!(out, "<text x=\"{lx:.1}\" y=\"{ly:.1}\" font-size=\"12\" text-anchor=\"middle\" transform=\"rotate(-90 {lx:.1} {ly:.1})\" {FONT}>{}</text>", escape(&p.y_label));
-    let items: Vec<_> = p
-        .series
-        .iter()
-        .map(|s| (s.label.clone(), s.color, s.stroke))
-        .collect();
-    legend(out, ox + MARGIN_L, sy(y0) + 50.0, &items);
+    legend(
+        out,
+        ox + MARGIN_L,
+        sy(y0) + 50.0,
+        legend_width(PANEL_W),
+        &p.legend_items(),
+    );
 }
 
 fn stick_panel(out: &mut String, ox: f64, oy: f64, p: &StickPanel, legend_space: f64) {
-    let plot_w = PANEL_W - MARGIN_L - MARGIN_R;
-    let plot_h = PANEL_H - MARGIN_T - 20.0 - legend_space;
-    let all = p.sticks.iter().flat_map(|s| s.joints.iter().copied());
+    let (panel_w, panel_h) = p.size();
+    let plot_w = panel_w - MARGIN_L - MARGIN_R;
+    let plot_h = panel_h - MARGIN_T - 20.0 - legend_space;
+    let heads = p.sticks.iter().filter(|s| s.head).flat_map(|s| {
+        head_centre(&s.joints)
+            .map(|(x, y)| [(x - HEAD_R_M, y - HEAD_R_M), (x + HEAD_R_M, y + HEAD_R_M)])
+            .into_iter()
+            .flatten()
+    });
+    let all = p
+        .sticks
+        .iter()
+        .flat_map(|s| s.joints.iter().copied())
+        .chain(heads);
     let (mut xl, mut xh, mut yl, mut yh) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -331,54 +599,95 @@ fn stick_panel(out: &mut String, ox: f64, oy: f64, p: &StickPanel, legend_space:
     if !xl.is_finite() {
         (xl, xh, yl, yh) = (-1.0, 1.0, -1.0, 1.0);
     }
+    // Room above the figures for their labels.
+    let label_room_m = if p.sticks.iter().any(|s| s.label.is_some()) {
+        0.25
+    } else {
+        0.0
+    };
     // Equal scales on both axes: a metre is a metre.
-    let scale = (plot_w / (xh - xl + 0.2)).min(plot_h / (yh - yl + 0.2));
+    let scale = (plot_w / (xh - xl + 0.2)).min(plot_h / (yh - yl + 0.2 + label_room_m));
     let cx = ox + MARGIN_L + plot_w / 2.0 - scale * (xl + xh) / 2.0;
-    let cy = oy + MARGIN_T + plot_h / 2.0 + scale * (yl + yh) / 2.0;
+    let cy = oy + MARGIN_T + plot_h / 2.0 + scale * (yl + yh + label_room_m) / 2.0;
+    let px = |(x, y): (f64, f64)| (cx + scale * x, cy - scale * y);
     panel_title(out, ox, oy, &p.title);
-    // The bar, through the wrist at the origin.
+    // The bar, at the height of the wrists.
     let _ = write!(
         out,
-        "<circle cx=\"{cx:.1}\" cy=\"{cy:.1}\" r=\"4\" fill=\"#333\"/>"
+        "<line x1=\"{:.1}\" y1=\"{cy:.1}\" x2=\"{:.1}\" y2=\"{cy:.1}\" stroke=\"#333\" stroke-width=\"4\" stroke-linecap=\"round\"/>",
+        cx + scale * (xl - 0.1),
+        cx + scale * (xh + 0.1)
     );
     for s in &p.sticks {
         let pts: Vec<String> = s
             .joints
             .iter()
-            .map(|(x, y)| format!("{:.1},{:.1}", cx + scale * x, cy - scale * y))
+            .map(|&j| {
+                let (x, y) = px(j);
+                format!("{x:.1},{y:.1}")
+            })
             .collect();
         let _ = write!(out, "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" stroke-linejoin=\"round\" stroke-linecap=\"round\"{}/>", pts.join(" "), s.color, s.width, dash(s.stroke));
+        if let Some(c) = s.head.then(|| head_centre(&s.joints)).flatten() {
+            let (x, y) = px(c);
+            let _ = write!(out, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{:.1}\" fill=\"white\" stroke=\"{}\" stroke-width=\"{}\"{}/>", scale * HEAD_R_M, s.color, s.width.min(2.0), dash(s.stroke));
+        }
+        if let Some(label) = &s.label {
+            let top = s
+                .joints
+                .iter()
+                .map(|j| j.1)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let (x, y) = px((s.joints.first().map_or(0.0, |j| j.0), top));
+            let _ = write!(out, "<text x=\"{x:.1}\" y=\"{:.1}\" font-size=\"12\" font-weight=\"bold\" text-anchor=\"middle\" {FONT}>{}</text>", y - 0.14 * scale, escape(label));
+        }
     }
     // Scale bar of 0.5 m.
     let (bx, by) = (ox + MARGIN_L, oy + MARGIN_T + plot_h + 8.0);
     let _ = write!(out, "<line x1=\"{bx:.1}\" y1=\"{by:.1}\" x2=\"{:.1}\" y2=\"{by:.1}\" stroke=\"#333\" stroke-width=\"2\"/><text x=\"{:.1}\" y=\"{:.1}\" font-size=\"10\" {FONT}>0.5 m</text>", bx + 0.5 * scale, bx + 0.5 * scale + 5.0, by + 4.0);
-    legend(out, ox + MARGIN_L, by + 24.0, &p.legend);
+    legend(
+        out,
+        ox + MARGIN_L,
+        by + 24.0,
+        legend_width(panel_w),
+        &p.legend,
+    );
 }
 
-/// Renders panels in a grid of `columns`, with a figure title and a caption below.
-pub fn render_figure(title: &str, caption: &str, panels: &[Panel], columns: usize) -> String {
+/// Centre of the schematic head: beyond the shoulder (joint 1), on the line from the hip
+/// (joint 2) through it.
+fn head_centre(joints: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let (s, h) = (joints.get(1)?, joints.get(2)?);
+    let (dx, dy) = (s.0 - h.0, s.1 - h.1);
+    let n = dx.hypot(dy);
+    (n > 1e-9).then(|| (s.0 + HEAD_OFFSET_M * dx / n, s.1 + HEAD_OFFSET_M * dy / n))
+}
+
+/// Renders panels in a grid of `columns`, with a figure title and a caption below. `id`
+/// (letters, digits and '-') starts every id the figure defines.
+pub fn render_figure(
+    id: &str,
+    title: &str,
+    caption: &str,
+    panels: &[Panel],
+    columns: usize,
+) -> String {
     let columns = columns.max(1).min(panels.len().max(1));
     let rows = panels.len().div_ceil(columns);
+    let cell_w = panels.iter().map(Panel::width).fold(PANEL_W, f64::max);
+    let cell_h = panels.iter().map(Panel::height).fold(0.0, f64::max);
     let legend_space = panels
         .iter()
-        .map(|p| match p {
-            Panel::Lines(l) => legend_rows(
-                &l.series
-                    .iter()
-                    .map(|s| (s.label.clone(), s.color, s.stroke))
-                    .collect::<Vec<_>>(),
-            ),
-            Panel::Sticks(s) => legend_rows(&s.legend),
-        })
+        .map(|p| legend_rows(&p.legend_items(), legend_width(p.width())))
         .max()
         .unwrap_or(0) as f64
         * 16.0;
-    let caption_lines = wrap(caption, (columns as f64 * PANEL_W / 6.4) as usize);
-    let width = columns as f64 * PANEL_W + 20.0;
+    let caption_lines = wrap(caption, (columns as f64 * cell_w / 6.4) as usize);
+    let width = columns as f64 * cell_w + 20.0;
     let height =
-        40.0 + rows as f64 * (PANEL_H + legend_space) + 18.0 * caption_lines.len() as f64 + 16.0;
+        40.0 + rows as f64 * (cell_h + legend_space) + 18.0 * caption_lines.len() as f64 + 16.0;
     let mut out = String::new();
-    let _ = write!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\">");
+    let _ = write!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{}\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\">", escape(id));
     let _ = write!(out, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
     let _ = write!(
         out,
@@ -387,15 +696,22 @@ pub fn render_figure(title: &str, caption: &str, panels: &[Panel], columns: usiz
     );
     for (i, p) in panels.iter().enumerate() {
         let (ox, oy) = (
-            10.0 + (i % columns) as f64 * PANEL_W,
-            36.0 + (i / columns) as f64 * (PANEL_H + legend_space),
+            10.0 + (i % columns) as f64 * cell_w,
+            36.0 + (i / columns) as f64 * (cell_h + legend_space),
         );
         match p {
-            Panel::Lines(l) => line_panel(&mut out, ox, oy, l, legend_space),
+            Panel::Lines(l) => line_panel(
+                &mut out,
+                ox,
+                oy,
+                l,
+                legend_space,
+                &format!("{}-clip{i}", escape(id)),
+            ),
             Panel::Sticks(s) => stick_panel(&mut out, ox, oy, s, legend_space),
         }
     }
-    let y = 40.0 + rows as f64 * (PANEL_H + legend_space);
+    let y = 40.0 + rows as f64 * (cell_h + legend_space);
     for (k, line) in caption_lines.iter().enumerate() {
         let _ = write!(
             out,
@@ -405,6 +721,17 @@ pub fn render_figure(title: &str, caption: &str, panels: &[Panel], columns: usiz
         );
     }
     out.push_str("</svg>\n");
+    out
+}
+
+/// A legend on its own (the report's key to every figure), `width` px wide.
+pub fn render_key(id: &str, items: &[LegendItem], width: f64) -> String {
+    let rows = legend_rows(items, width - 20.0);
+    let height = 16.0 * rows as f64 + 12.0;
+    let mut out = String::new();
+    let _ = write!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{}\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\">", escape(id));
+    legend(&mut out, 10.0, 18.0, width - 20.0, items);
+    out.push_str("</svg>");
     out
 }
 
@@ -451,7 +778,7 @@ mod tests {
             )],
             ..Default::default()
         };
-        let svg = render_figure("Fig", "caption", &[Panel::Lines(p)], 2);
+        let svg = render_figure("f1", "Fig", "caption", &[Panel::Lines(p)], 2);
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert!(svg.contains("T &lt; 0 &amp; more") && !svg.contains("T < 0"));
         assert!(svg.contains("stroke-dasharray"));
@@ -463,7 +790,7 @@ mod tests {
             }],
             ..p_clone()
         };
-        let svg = render_figure("Fig", "caption", &[Panel::Lines(banded)], 2);
+        let svg = render_figure("f1", "Fig", "caption", &[Panel::Lines(banded)], 2);
         assert_eq!(svg.matches("<polygon").count(), 1);
         assert!(svg.contains("fill-opacity"));
     }
@@ -478,6 +805,72 @@ mod tests {
             )],
             ..Default::default()
         }
+    }
+
+    #[test]
+    fn ids_start_with_the_figure_id_and_ghjf_is_ringed() {
+        let panel = |ghjf| {
+            Panel::Lines(LinePanel {
+                series: vec![Series::new(
+                    "a",
+                    vec![(0.0, 1.0), (1.0, 2.0), (2.0, 1.5)],
+                    PALETTE[0],
+                    Stroke::Solid,
+                )
+                .with_marker(Marker::filled(Shape::Square))
+                .with_ghjf(ghjf)],
+                ..Default::default()
+            })
+        };
+        let svg = render_figure("fig3", "Fig", "", &[panel(1), panel(2)], 2);
+        assert!(svg.contains("<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"fig3\""));
+        assert!(svg.contains("id=\"fig3-clip0\"") && svg.contains("id=\"fig3-clip1\""));
+        assert!(svg.contains("url(#fig3-clip1)"));
+        assert_eq!(svg.matches(" id=").count(), 3);
+        // One ring per curve and one in each legend.
+        assert_eq!(svg.matches("r=\"6.5\"").count(), 4);
+        assert!(svg.contains("GHJF of the curve"));
+        // Markers (squares) along each curve and in each legend.
+        assert!(svg.matches("<rect x=").count() >= 2 * 3 + 2);
+    }
+
+    #[test]
+    fn ticks_never_print_negative_zero() {
+        assert_eq!(fmt_tick(-0.0, 1.0), "0");
+        assert_eq!(fmt_tick(-1e-17, 0.1), "0.0");
+        assert_eq!(fmt_tick(-0.2, 0.1), "-0.2");
+        assert_eq!(fmt_tick(150.0, 50.0), "150");
+    }
+
+    #[test]
+    fn stick_sequences_draw_heads_labels_and_the_bar() {
+        let stick = |dx: f64, label: Option<&str>| Stick {
+            joints: vec![(dx, 0.0), (dx, 0.6), (dx, 1.1), (dx + 0.9, 1.1)],
+            color: PALETTE[1],
+            stroke: Stroke::Solid,
+            width: 1.4,
+            head: true,
+            label: label.map(str::to_string),
+        };
+        let p = StickPanel {
+            title: "s".into(),
+            sticks: vec![stick(0.0, Some("IP")), stick(1.0, None)],
+            wide: true,
+            ..Default::default()
+        };
+        let svg = render_figure("fig2", "F", "", &[Panel::Sticks(p)], 1);
+        assert_eq!(svg.matches("<polyline").count(), 2);
+        assert_eq!(svg.matches("<circle").count(), 2, "one head each");
+        assert!(svg.contains(">IP</text>"));
+        assert!(
+            svg.contains("width=\"1340\""),
+            "a sequence spans three panels"
+        );
+        // The head lies beyond the shoulder, away from the hip.
+        assert_eq!(
+            head_centre(&[(0.0, 0.0), (0.0, 0.6), (0.0, 1.1)]),
+            Some((0.0, 0.6 - HEAD_OFFSET_M))
+        );
     }
 
     #[test]

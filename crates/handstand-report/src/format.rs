@@ -1,0 +1,79 @@
+//! Numbers as the report prints them. Rust's `format!("{:.0}", -0.3)` gives "-0"; a table
+//! that says "-0 %" suggests a sign the value does not have, so every printed number goes
+//! through these.
+
+/// `v` with `decimals` decimals, without the minus sign of a value that rounds to zero.
+pub fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(digits) if digits.chars().all(|c| c == '0' || c == '.') => digits.to_string(),
+        _ => s,
+    }
+}
+
+/// `v` with `decimals` decimals and an explicit sign: "+3", "-2", and "0" (no sign) for a
+/// value that rounds to zero.
+pub fn signed(v: f64, decimals: usize) -> String {
+    let s = fixed(v, decimals);
+    if s.starts_with('-') || s.chars().all(|c| c == '0' || c == '.') || !v.is_finite() {
+        s
+    } else {
+        format!("+{s}")
+    }
+}
+
+/// `v` as a JSON number with `digits` significant digits (trailing zeros dropped), `null`
+/// when not finite, never "-0".
+pub fn significant(v: f64, digits: usize) -> String {
+    if !v.is_finite() {
+        return "null".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let magnitude = v.abs().log10().floor() as i64;
+    let decimals = (digits as i64 - 1 - magnitude).max(0) as usize;
+    let s = fixed(v, decimals);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits_for_the_explorer() {
+        assert_eq!(significant(1.23456, 4), "1.235");
+        assert_eq!(significant(-0.0123449, 4), "-0.01234");
+        assert_eq!(significant(123456.0, 4), "123456");
+        assert_eq!(significant(2.5, 4), "2.5");
+        assert_eq!(significant(-0.00001, 2), "-0.00001");
+        assert_eq!(significant(-0.0, 4), "0");
+        assert_eq!(significant(f64::NAN, 4), "null");
+        assert_eq!(significant(f64::INFINITY, 4), "null");
+    }
+
+    #[test]
+    fn a_value_rounding_to_zero_has_no_sign() {
+        assert_eq!(fixed(-0.3, 0), "0");
+        assert_eq!(fixed(-0.04, 1), "0.0");
+        assert_eq!(fixed(-0.0, 2), "0.00");
+        assert_eq!(signed(-0.3, 0), "0");
+        assert_eq!(signed(0.04, 1), "0.0");
+    }
+
+    #[test]
+    fn other_values_keep_their_sign_and_rounding() {
+        assert_eq!(fixed(-0.6, 0), "-1");
+        assert_eq!(fixed(2.345, 1), "2.3");
+        assert_eq!(fixed(-12.25, 1), "-12.2");
+        assert_eq!(signed(3.4, 0), "+3");
+        assert_eq!(signed(-2.5, 1), "-2.5");
+        assert_eq!(fixed(f64::NAN, 1), "NaN");
+        assert_eq!(signed(f64::NAN, 1), "NaN");
+    }
+}
