@@ -52,14 +52,14 @@ fn json_string(s: &str) -> String {
 }
 
 /// A quantity of a frame, as the explorer shows it.
-type Quantity = dyn Fn(&Frame) -> f64;
+type Quantity<'a> = dyn Fn(&Frame) -> f64 + 'a;
 
 /// The quantities of one analysis, each a JSON array over `frames`.
 fn series_json(a: &Analysis) -> String {
     let ph = press(a);
     let t0 = a.frames[ph.ip].time_s;
     let frames = sample_frames(a);
-    let column = |get: &Quantity| {
+    let column = |get: &Quantity<'_>| {
         let values: Vec<String> = frames
             .iter()
             .map(|&k| significant(get(&a.frames[k]), DIGITS))
@@ -81,7 +81,7 @@ fn series_json(a: &Analysis) -> String {
         significant(a.frames[ph.ghjf].time_s - t0, DIGITS),
         significant(a.frames[ph.fp].time_s - t0, DIGITS)
     );
-    let columns: [(&str, &Quantity); 13] = [
+    let columns: [(&str, &Quantity<'_>); 13] = [
         ("t", &|f| f.time_s - t0),
         ("sx", &|f| rel(f, 1, false)),
         ("sy", &|f| rel(f, 1, true)),
@@ -98,7 +98,7 @@ fn series_json(a: &Analysis) -> String {
     ];
     let body: Vec<String> = columns
         .iter()
-        .map(|(name, get)| format!("\"{name}\":{}", column(*get)))
+        .map(|(name, get)| format!("\"{name}\":{}", column(get)))
         .collect();
     out.push_str(&body.join(","));
     out.push('}');
