@@ -230,8 +230,8 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
         &handstand_report::tables::to_csv(&table2, &studied),
     )?;
     let figures = handstand_report::figures::figures(&studied);
-    for (name, svg) in &figures {
-        write(&out.join("figures").join(name), svg)?;
+    for (name, figure) in &figures {
+        write(&out.join("figures").join(name), &figure.render())?;
     }
     let findings = handstand_report::findings::findings(&studied);
     let run = RunInfo {

@@ -2,8 +2,7 @@
 
 use crate::style::{look, look_at, Kind, Look, Segment};
 use crate::svg::{
-    render_figure, BandArea, LegendItem, LinePanel, Marker, Panel, Series, Stick, StickPanel,
-    Stroke,
+    BandArea, Figure, LegendItem, LinePanel, Marker, Panel, Series, Stick, StickPanel, Stroke,
 };
 use crate::{press, StudiedPress};
 use handstand::analysis::{Analysis, Frame};
@@ -156,7 +155,7 @@ fn sequence(a: &Analysis, look: Look, kind: Kind, step_s: f64, labelled: bool) -
 /// How far apart Figure 2 spreads the stick figures: metres of page per second of press.
 const SPREAD_M_PER_S: f64 = 2.2;
 
-fn fig2(presses: &[StudiedPress]) -> String {
+fn fig2(presses: &[StudiedPress]) -> Figure {
     let panels: Vec<Panel> = presses
         .iter()
         .map(|p| {
@@ -187,11 +186,11 @@ fn fig2(presses: &[StudiedPress]) -> String {
             })
         })
         .collect();
-    render_figure(
+    Figure::new(
         "fig2",
         "Figure 2. Stick-figure sequences, IP to GHJF to FP",
         &format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press; the wrist on the bar. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
-        &panels,
+        panels,
         1,
     )
 }
@@ -242,7 +241,7 @@ fn segment_velocity_panel(
     })
 }
 
-fn fig3(presses: &[StudiedPress]) -> String {
+fn fig3(presses: &[StudiedPress]) -> Figure {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
         .map(|p| {
@@ -254,16 +253,16 @@ fn fig3(presses: &[StudiedPress]) -> String {
             )
         })
         .collect();
-    render_figure(
+    Figure::new(
         "fig3",
         "Figure 3. Trunk and leg angular velocity, film and simulation",
         &format!("Segment angular velocities omega2 (trunk: heavy line, filled markers) and omega3 (legs: light line, open markers), counterclockwise positive: a press turns both clockwise. Film solid, simulation dashed; simulations turn them at constant velocity within each phase.{}", synthetic_note(presses)),
-        &panels,
+        panels,
         3,
     )
 }
 
-fn fig4(presses: &[StudiedPress]) -> String {
+fn fig4(presses: &[StudiedPress]) -> Figure {
     let sel = selected(presses);
     let mk = |title: &str, y: &str, get: fn(&Frame) -> f64| {
         Panel::Lines(LinePanel {
@@ -288,16 +287,16 @@ fn fig4(presses: &[StudiedPress]) -> String {
             ..Default::default()
         })
     };
-    render_figure(
+    Figure::new(
         "fig4",
         "Figure 4. Centre of mass relative to the wrist",
         &format!("Horizontal (x, + in the direction the gymnast faces at the start) and vertical (y) position of the whole-body CM from the wrist joint, from film, IP to FP; a ring marks each press's GHJF.{}", synthetic_note(presses)),
-        &[mk("CM x", "CM x from wrist (cm)", |f| 100.0 * f.cm.x), mk("CM y", "CM y from wrist (cm)", |f| 100.0 * f.cm.y)],
+        vec![mk("CM x", "CM x from wrist (cm)", |f| 100.0 * f.cm.x), mk("CM y", "CM y from wrist (cm)", |f| 100.0 * f.cm.y)],
         2,
     )
 }
 
-fn fig5(presses: &[StudiedPress]) -> String {
+fn fig5(presses: &[StudiedPress]) -> Figure {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
         .map(|p| {
@@ -325,11 +324,11 @@ fn fig5(presses: &[StudiedPress]) -> String {
             })
         })
         .collect();
-    render_figure(
+    Figure::new(
         "fig5",
         "Figure 5. Wrist angle required to keep the CM above the wrist",
         &format!("For the observed shoulder and hip angles, the wrist angle that puts the CM exactly above the wrist, against the actual wrist angle (counterclockwise from the right horizontal). Required below actual: the CM is behind the wrist, the gymnast under-balanced (leaning backward); required above actual: the CM in front, over-balanced (leaning forward).{}", synthetic_note(presses)),
-        &panels,
+        panels,
         3,
     )
 }
@@ -412,7 +411,7 @@ fn variant_series(look: Look, variants: &[handstand::study::HipVariant]) -> Vec<
         .collect()
 }
 
-fn fig6(presses: &[StudiedPress]) -> String {
+fn fig6(presses: &[StudiedPress]) -> Figure {
     let panels: Vec<Panel> = selected(presses)
         .into_iter()
         .map(|p| {
@@ -428,16 +427,16 @@ fn fig6(presses: &[StudiedPress]) -> String {
             )
         })
         .collect();
-    render_figure(
+    Figure::new(
         "fig6",
         "Figure 6. Shoulder joint torque, film and simulation",
         &format!("Shoulder torque as a percentage of the torque that holds a planche (positive: the flexor effort of the planche), IP to FP; film solid, simulation dashed.{}{}", band_note(presses), synthetic_note(presses)),
-        &panels,
+        panels,
         3,
     )
 }
 
-fn fig7(presses: &[StudiedPress]) -> String {
+fn fig7(presses: &[StudiedPress]) -> Figure {
     let panels: Vec<Panel> = least_piked(presses)
         .into_iter()
         .map(|p| {
@@ -450,16 +449,16 @@ fn fig7(presses: &[StudiedPress]) -> String {
             torque_panel(&p.label, &p.study.film, series, Some(p))
         })
         .collect();
-    render_figure(
+    Figure::new(
         "fig7",
         "Figure 7. Effect of a deeper pike",
         &format!("Shoulder torque of the film (solid), of the simulation with similar body configurations (simul, dashed), and of simulations with the hip angle at GHJF smaller by the stated degrees (dotted), for the two completed presses with the largest hip angle at GHJF.{}{}", band_note(presses), synthetic_note(presses)),
-        &panels,
+        panels,
         2,
     )
 }
 
-fn fig8(presses: &[StudiedPress]) -> Option<String> {
+fn fig8(presses: &[StudiedPress]) -> Option<Figure> {
     let failed: Vec<&StudiedPress> = presses.iter().filter(|p| !p.study.completed).collect();
     if failed.is_empty() {
         return None;
@@ -484,17 +483,17 @@ fn fig8(presses: &[StudiedPress]) -> Option<String> {
             Against::Shoulder,
         ));
     }
-    Some(render_figure(
+    Some(Figure::new(
         "fig8",
         "Figure 8. The press that did not complete",
         &format!("Shoulder joint torque (sjt) and angular velocity of the trunk (heavy, filled markers) and legs (light, open markers), film (solid) and a simulation that completes the press to the handstand (dashed).{}", synthetic_note(presses)),
-        &panels,
+        panels,
         2,
     ))
 }
 
-/// Every figure as (file name, SVG text). Figure 8 only when some press did not complete.
-pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
+/// Every figure with its file name. Figure 8 only when some press did not complete.
+pub fn figures(presses: &[StudiedPress]) -> Vec<(String, Figure)> {
     let mut out = vec![
         ("fig2_stick_figures.svg".to_string(), fig2(presses)),
         ("fig3_angular_velocity.svg".into(), fig3(presses)),
@@ -525,23 +524,25 @@ pub fn comparison_figures(label: &str, film: &Analysis, sim: &Analysis) -> Vec<(
     vec![
         (
             "angular_velocity.svg".into(),
-            render_figure(
+            Figure::new(
                 "angular-velocity",
                 "Trunk and leg angular velocity, film and simulation",
                 "",
-                &[velocity_panel(label, l, film, sim)],
+                vec![velocity_panel(label, l, film, sim)],
                 1,
-            ),
+            )
+            .render(),
         ),
         (
             "shoulder_torque.svg".into(),
-            render_figure(
+            Figure::new(
                 "shoulder-torque",
                 "Shoulder torque, film and simulation",
                 "",
-                &[torque],
+                vec![torque],
                 1,
-            ),
+            )
+            .render(),
         ),
     ]
 }
@@ -555,11 +556,12 @@ pub fn variant_figure(
     let l = look_at(0);
     let mut series = vec![torque_series("simul", base, l, Kind::Simulation)];
     series.extend(variant_series(l, variants));
-    render_figure(
+    Figure::new(
         "hip-variants",
         "Shoulder torque with a deeper pike",
         "Hip angle at GHJF smaller by the stated degrees, everything else equal.",
-        &[torque_panel(label, base, series, None)],
+        vec![torque_panel(label, base, series, None)],
         1,
     )
+    .render()
 }

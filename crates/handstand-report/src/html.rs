@@ -4,7 +4,7 @@
 
 use crate::findings::Finding;
 use crate::format::fixed;
-use crate::svg::escape;
+use crate::svg::{escape, Figure, Panel};
 use crate::tables::TableRow;
 use crate::StudiedPress;
 use std::fmt::Write;
@@ -106,7 +106,7 @@ pub fn report(
     table1: &[TableRow],
     table2: &[TableRow],
     findings: &[Finding],
-    figures: &[(String, String)],
+    figures: &[(String, Figure)],
     run: &RunInfo,
 ) -> String {
     let mut out = String::with_capacity(1 << 20);
@@ -166,13 +166,28 @@ pub fn report(
     paper_table(&mut out, "Joint angles (JA) in degrees; CM position: degrees from the right horizontal, counterclockwise (90 = above the wrist). Film (simulation).", table1, presses, 1);
 
     out.push_str("<h2 id=\"figures\">Figures</h2><p class=\"small\">One colour and marker per press, one line style per kind of curve, in every figure and the explorer; where a figure shows both segments, the trunk is the heavy line with filled markers and the legs the light line with open markers. A ring marks each curve's GHJF.</p>");
-    let _ = write!(
-        out,
-        "<figure class=\"key\">{}</figure>",
-        crate::svg::render_key("figure-key", &crate::style::key(presses), 900.0)
-    );
-    for (name, svg) in figures {
-        let _ = write!(out, "<figure>{svg}<figcaption class=\"small\">File: <code>figures/{}</code></figcaption></figure>", escape(name));
+    out.push_str("<ul class=\"key\">");
+    for item in crate::style::key(presses) {
+        let _ = write!(
+            out,
+            "<li>{}{}</li>",
+            crate::svg::legend_sample(&item),
+            escape(&item.label)
+        );
+    }
+    out.push_str("</ul>");
+    for (name, figure) in figures {
+        let wide = matches!(figure.panels.first(), Some(Panel::Sticks(s)) if s.wide);
+        let _ = write!(
+            out,
+            "<figure><p class=\"fig-title\">{}</p><div class=\"panels c{}{}\">{}</div><figcaption class=\"small\">{} File: <a href=\"figures/{name}\"><code>figures/{name}</code></a></figcaption></figure>",
+            escape(&figure.title),
+            figure.columns.min(figure.panels.len()).max(1),
+            if wide { " wide" } else { "" },
+            figure.render_panels().join(""),
+            escape(&figure.caption),
+            name = escape(name)
+        );
     }
 
     out.push_str(&crate::explorer::section(presses));

@@ -5,7 +5,7 @@
 use crate::figures::torque_series;
 use crate::format::{fixed, signed};
 use crate::style::{look, Kind};
-use crate::svg::{escape, render_figure, LinePanel, Marker, Panel, Series};
+use crate::svg::{escape, Figure, LinePanel, Marker, Panel, Series};
 use crate::{press, StudiedPress};
 use handstand::analysis::Analysis;
 use handstand::study::{OptimalAnswers, FLEXIBILITY_LIMITS_DEG};
@@ -19,7 +19,7 @@ fn answered(presses: &[StudiedPress]) -> Vec<(&StudiedPress, &OptimalAnswers)> {
 }
 
 /// The two figures of the section, as (file name, SVG); none when no press has answers.
-pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
+pub fn figures(presses: &[StudiedPress]) -> Vec<(String, Figure)> {
     let done = answered(presses);
     if done.is_empty() {
         return Vec::new();
@@ -45,11 +45,11 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
             })
         })
         .collect();
-    let torque_fig = render_figure(
+    let torque_fig = Figure::new(
         "fig9",
         "Figure 9. The press of least effort",
         "Shoulder torque of the film (solid), of the paper-style simulation (simul, dashed) and of the effort-optimal press (optimal, dash-dot: from the film's IP to the handstand in the film's time, no deeper pike than the film's, GHJF when the optimization chooses, the CM held above the wrist). Model output for SYNTHETIC presses, not measurements.",
-        &panels,
+        panels,
         3,
     );
     let sweep = Panel::Lines(LinePanel {
@@ -74,11 +74,11 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
             .collect(),
         ..Default::default()
     });
-    let sweep_fig = render_figure(
+    let sweep_fig = Figure::new(
         "fig10",
         "Figure 10. What more hip flexibility buys",
         "Largest |shoulder torque| of the effort-optimal press (dash-dot, one colour and marker per press) from the film's IP to the handstand in the film's time when the hip may flex down to H_min (a smaller H_min: a more flexible gymnast), the GHJF share kept at the optimum's. Model output.",
-        &[sweep],
+        vec![sweep],
         1,
     );
     let mut out = vec![
@@ -129,11 +129,11 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, String)> {
     if !utilisation.is_empty() {
         out.push((
             "fig11_utilisation.svg".into(),
-            render_figure(
+            Figure::new(
                 "fig11",
                 "Figure 11. Strength or coordination?",
                 "The largest of the shoulder and hip joints' demand / capacity (flexion and extension, the example capacities of examples/capacity.toml, an estimate) for the press that did not complete and for the press from its IP to the handstand in its time that keeps that largest value smallest. Above 1: beyond capacity. Model output.",
-                &utilisation,
+                utilisation,
                 2,
             ),
         ));

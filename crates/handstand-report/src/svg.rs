@@ -663,6 +663,73 @@ fn head_centre(joints: &[(f64, f64)]) -> Option<(f64, f64)> {
     (n > 1e-9).then(|| (s.0 + HEAD_OFFSET_M * dx / n, s.1 + HEAD_OFFSET_M * dy / n))
 }
 
+/// A figure: titled panels in a grid of `columns`, with a caption below. `id` (letters,
+/// digits and '-') starts every id its SVG defines.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    pub id: String,
+    pub title: String,
+    pub caption: String,
+    pub panels: Vec<Panel>,
+    pub columns: usize,
+}
+
+impl Figure {
+    pub fn new(
+        id: impl Into<String>,
+        title: impl Into<String>,
+        caption: impl Into<String>,
+        panels: Vec<Panel>,
+        columns: usize,
+    ) -> Self {
+        Figure {
+            id: id.into(),
+            title: title.into(),
+            caption: caption.into(),
+            panels,
+            columns,
+        }
+    }
+
+    /// The whole figure as one SVG (title, panels, caption), for its file.
+    pub fn render(&self) -> String {
+        render_figure(
+            &self.id,
+            &self.title,
+            &self.caption,
+            &self.panels,
+            self.columns,
+        )
+    }
+
+    /// Each panel as an SVG of its own (ids `{id}-p{i}...`), for a page that lays the
+    /// panels out itself and prints title and caption as text.
+    pub fn render_panels(&self) -> Vec<String> {
+        self.panels
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let id = format!("{}-p{i}", escape(&self.id));
+                let legend_space =
+                    legend_rows(&p.legend_items(), legend_width(p.width())) as f64 * 16.0;
+                let (w, h) = (p.width() + 10.0, p.height() + legend_space);
+                let mut out = String::new();
+                let _ = write!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{id}\" width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"0 0 {w:.0} {h:.0}\"><rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+                draw_panel(&mut out, 5.0, 0.0, p, legend_space, &format!("{id}-clip"));
+                out.push_str("</svg>");
+                out
+            })
+            .collect()
+    }
+}
+
+fn draw_panel(out: &mut String, ox: f64, oy: f64, p: &Panel, legend_space: f64, clip: &str) {
+    match p {
+        Panel::Lines(l) => line_panel(out, ox, oy, l, legend_space, clip),
+        Panel::Sticks(s) => stick_panel(out, ox, oy, s, legend_space),
+    }
+}
+
 /// Renders panels in a grid of `columns`, with a figure title and a caption below. `id`
 /// (letters, digits and '-') starts every id the figure defines.
 pub fn render_figure(
@@ -699,17 +766,14 @@ pub fn render_figure(
             10.0 + (i % columns) as f64 * cell_w,
             36.0 + (i / columns) as f64 * (cell_h + legend_space),
         );
-        match p {
-            Panel::Lines(l) => line_panel(
-                &mut out,
-                ox,
-                oy,
-                l,
-                legend_space,
-                &format!("{}-clip{i}", escape(id)),
-            ),
-            Panel::Sticks(s) => stick_panel(&mut out, ox, oy, s, legend_space),
-        }
+        draw_panel(
+            &mut out,
+            ox,
+            oy,
+            p,
+            legend_space,
+            &format!("{}-clip{i}", escape(id)),
+        );
     }
     let y = 40.0 + rows as f64 * (cell_h + legend_space);
     for (k, line) in caption_lines.iter().enumerate() {
@@ -724,13 +788,20 @@ pub fn render_figure(
     out
 }
 
-/// A legend on its own (the report's key to every figure), `width` px wide.
-pub fn render_key(id: &str, items: &[LegendItem], width: f64) -> String {
-    let rows = legend_rows(items, width - 20.0);
-    let height = 16.0 * rows as f64 + 12.0;
-    let mut out = String::new();
-    let _ = write!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"{}\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\">", escape(id));
-    legend(&mut out, 10.0, 18.0, width - 20.0, items);
+/// One legend entry's sample (line, marker or ring) as a small SVG, for a key printed as
+/// text beside it.
+pub fn legend_sample(item: &LegendItem) -> String {
+    let mut out = String::from("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"30\" height=\"12\" viewBox=\"0 0 30 12\" aria-hidden=\"true\">");
+    legend(
+        &mut out,
+        2.0,
+        10.0,
+        30.0,
+        &[LegendItem {
+            label: String::new(),
+            ..item.clone()
+        }],
+    );
     out.push_str("</svg>");
     out
 }

@@ -1,0 +1,154 @@
+#!/usr/bin/env python3
+"""Opens a study's report.html in the system Chromium (Playwright's sync API) and checks what
+a reader would notice: no console or page errors, unique element ids, nothing fetched but the
+file itself (and data: URLs), an explorer whose slider moves the stick figure, the cursors and
+the readout, and no horizontal scrolling of the page at 400 px (a phone) or 1280 px.
+
+Usage: check_report.py STUDY_DIR SCREENSHOT_DIR
+Writes desktop.png, phone.png and explorer.png to SCREENSHOT_DIR and prints their paths.
+"""
+
+import pathlib
+import shutil
+import sys
+
+from playwright.sync_api import sync_playwright
+
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def open_page(browser, url, width, requests, errors):
+    """A fresh page of `width` px that records every request and every error."""
+    page = browser.new_page(viewport={"width": width, "height": 900})
+    page.on("console", lambda m: m.type == "error" and errors.append(f"console: {m.text}"))
+    page.on("pageerror", lambda e: errors.append(f"page error: {e}"))
+
+    def route(r):
+        requests.append(r.request.url)
+        if r.request.url.startswith(("file:", "data:")):
+            r.continue_()
+        else:
+            r.abort()
+
+    page.route("**/*", route)
+    page.goto(url)
+    page.wait_for_load_state("load")
+    return page
+
+
+def explorer_state(page):
+    """What the first explorer panel shows: the film stick figure's points, the cursors'
+    x, the readout's text."""
+    return page.evaluate(
+        """() => {
+        const panel = document.querySelector('.ex-panel');
+        return {
+          stick: panel.querySelector('.ex-film').getAttribute('points'),
+          cursors: [...panel.querySelectorAll('.ex-cursor')].map(c => c.getAttribute('x1')),
+          readout: panel.querySelector('.ex-readout').innerText,
+          clock: panel.querySelector('.ex-clock').innerText,
+        };
+    }"""
+    )
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    report = pathlib.Path(sys.argv[1]).resolve() / "report.html"
+    shots = pathlib.Path(sys.argv[2]).resolve()
+    shots.mkdir(parents=True, exist_ok=True)
+    if not report.is_file():
+        sys.exit(f"{report}: no report (run `handstand study --out DIR` first)")
+    chromium = shutil.which("chromium")
+    if chromium is None:
+        sys.exit("chromium not found on PATH (Debian: apt-get install chromium)")
+    url = report.as_uri()
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
+        requests, errors = [], []
+
+        page = open_page(browser, url, 1280, requests, errors)
+        ids = page.evaluate(
+            "() => [...document.querySelectorAll('[id]')].map(e => e.id)"
+        )
+        dupes = sorted({i for i in ids if ids.count(i) > 1})
+        check(not dupes, f"{len(ids)} element ids, all unique {dupes[:5]}")
+        width = page.evaluate("() => document.documentElement.scrollWidth")
+        check(width <= 1280, f"desktop: page {width} px wide at a 1280 px viewport")
+        panels = page.locator(".ex-panel").count()
+        check(panels == 2, f"explorer shows {panels} panels side by side (2 expected)")
+        check(
+            page.locator(".ex-panel select").first.locator("option").count() >= 2,
+            "each panel's select offers the presses",
+        )
+        page.screenshot(path=str(shots / "desktop.png"), full_page=True)
+
+        before = explorer_state(page)
+        slider = page.locator(".ex-panel input[type=range]").first
+        slider.scroll_into_view_if_needed()
+        slider.fill("600")
+        after = explorer_state(page)
+        check(before["stick"] != after["stick"], "the slider moves the stick figure")
+        check(
+            len(after["cursors"]) >= 3
+            and all(a != b for a, b in zip(before["cursors"], after["cursors"])),
+            f"the slider moves every cursor ({len(after['cursors'])} curves' cursors)",
+        )
+        check(
+            before["readout"] != after["readout"] and "deg" in after["readout"],
+            "the readout shows the values at the new time, with units",
+        )
+        check(before["clock"] != after["clock"], f"clock: {after['clock']}")
+        # The second panel shows another press, and changing its select rebuilds it.
+        second = page.locator(".ex-panel").nth(1)
+        second.locator("select").select_option(index=0)
+        check(
+            second.locator(".ex-film").get_attribute("points") is not None,
+            "choosing another press in a panel redraws it",
+        )
+        # Play advances time on its own.
+        page.locator(".ex-panel button").first.click()
+        page.wait_for_timeout(400)
+        played = explorer_state(page)
+        page.locator(".ex-panel button").first.click()
+        check(played["stick"] != after["stick"] or played["clock"] != after["clock"],
+              "Play animates the figure")
+        page.locator(".ex-panel").first.screenshot(path=str(shots / "explorer.png"))
+        page.close()
+
+        phone = open_page(browser, url, 400, requests, errors)
+        width = phone.evaluate("() => document.documentElement.scrollWidth")
+        check(width <= 400, f"phone: page {width} px wide at a 400 px viewport")
+        phone.screenshot(path=str(shots / "phone.png"), full_page=True)
+        phone.close()
+        browser.close()
+
+    foreign = [u for u in requests if not u.startswith(("file:", "data:"))]
+    check(not foreign, f"{len(requests)} requests, none but file:/data: {foreign[:5]}")
+    check(not errors, f"no console or page errors {errors[:5]}")
+    for name in ["desktop.png", "phone.png", "explorer.png"]:
+        print(shots / name)
+    if failures:
+        sys.exit(f"{len(failures)} check(s) failed")
+
+
+if __name__ == "__main__":
+    main()
