@@ -53,7 +53,7 @@ fn study_writes_every_file_it_promises() {
         }
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.contains("SYNTHETIC DATA") && html.matches("<svg").count() == 10);
+    assert!(html.contains("SYNTHETIC DATA") && html.matches("<figure>").count() == 10);
     assert!(
         html.contains("The paper's open questions") && html.contains("per 10&deg; more flexion")
     );

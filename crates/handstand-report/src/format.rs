@@ -41,9 +41,43 @@ pub fn significant(v: f64, digits: usize) -> String {
     }
 }
 
+/// `text` with the minus sign removed from every numeral that is zero ("-0", "-0.0"), for
+/// text made elsewhere that the report prints as it is (the findings' measured values).
+pub fn without_negative_zeros(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::with_capacity(text.len());
+    for (i, &c) in chars.iter().enumerate() {
+        if c == '-' && (i == 0 || !chars[i - 1].is_alphanumeric()) {
+            let numeral: String = chars[i + 1..]
+                .iter()
+                .take_while(|d| d.is_ascii_digit() || **d == '.')
+                .collect();
+            let zero = numeral.starts_with('0')
+                && !numeral.ends_with('.')
+                && numeral.chars().all(|d| d == '0' || d == '.');
+            if zero {
+                continue;
+            }
+        }
+        out.push(c);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn negative_zeros_lose_their_sign_in_text() {
+        assert_eq!(
+            without_negative_zeros("peak 55 %, -0 % at FP; -0.0 and -0.01, -2 %"),
+            "peak 55 %, 0 % at FP; 0.0 and -0.01, -2 %"
+        );
+        assert_eq!(without_negative_zeros("-0"), "0");
+        assert_eq!(without_negative_zeros("x-0 and -05"), "x-0 and -05");
+        assert_eq!(without_negative_zeros("-0. end"), "-0. end");
+    }
 
     #[test]
     fn significant_digits_for_the_explorer() {

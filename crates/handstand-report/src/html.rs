@@ -150,7 +150,7 @@ pub fn report(
         } else {
             ("no", "no")
         };
-        let _ = write!(out, "<tr><td class=\"l\">{}</td><td class=\"l small\">{}</td><td class=\"{class}\">{word}</td></tr>", escape(f.claim), escape(&f.measured));
+        let _ = write!(out, "<tr><td class=\"l\">{}</td><td class=\"l small\">{}</td><td class=\"{class}\">{word}</td></tr>", escape(f.claim), escape(&crate::format::without_negative_zeros(&f.measured)));
     }
     out.push_str("</table></div>");
 
@@ -184,7 +184,16 @@ pub fn report(
             escape(&figure.title),
             figure.columns.min(figure.panels.len()).max(1),
             if wide { " wide" } else { "" },
-            figure.render_panels().join(""),
+            figure
+                .render_panels()
+                .iter()
+                .map(|svg| if wide {
+                    // A sequence stays wide enough to read and scrolls in its own box.
+                    format!("<div class=\"scroll\">{svg}</div>")
+                } else {
+                    svg.clone()
+                })
+                .collect::<String>(),
             escape(&figure.caption),
             name = escape(name)
         );

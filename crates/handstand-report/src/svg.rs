@@ -351,11 +351,12 @@ fn marker(out: &mut String, x: f64, y: f64, m: Marker, color: &str, r: f64) {
                 Shape::TriangleDown => vec![(0.0, 1.2), (1.1, -0.8), (-1.1, -0.8)],
                 _ => vec![(0.0, -1.25), (1.0, 0.0), (0.0, 1.25), (-1.0, 0.0)],
             };
+            // A path, not a polygon: polygons are the figures' shaded bands.
             let pts: Vec<String> = pts
                 .iter()
                 .map(|(dx, dy)| format!("{:.1},{:.1}", x + r * dx, y + r * dy))
                 .collect();
-            write!(out, "<polygon points=\"{}\" {paint}/>", pts.join(" "))
+            write!(out, "<path d=\"M{}Z\" {paint}/>", pts.join(" L"))
         }
     };
 }
@@ -791,11 +792,11 @@ pub fn render_figure(
 /// One legend entry's sample (line, marker or ring) as a small SVG, for a key printed as
 /// text beside it.
 pub fn legend_sample(item: &LegendItem) -> String {
-    let mut out = String::from("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"30\" height=\"12\" viewBox=\"0 0 30 12\" aria-hidden=\"true\">");
+    let mut out = String::from("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"30\" height=\"16\" viewBox=\"0 0 30 16\" aria-hidden=\"true\">");
     legend(
         &mut out,
         2.0,
-        10.0,
+        12.0,
         30.0,
         &[LegendItem {
             label: String::new(),
