@@ -189,7 +189,7 @@ fn fig2(presses: &[StudiedPress]) -> Figure {
     Figure::new(
         "fig2",
         "Figure 2. Stick-figure sequences, IP to GHJF to FP",
-        &format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press; the wrist on the bar. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
+        format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press; the wrist on the bar. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
         panels,
         1,
     )
@@ -256,7 +256,7 @@ fn fig3(presses: &[StudiedPress]) -> Figure {
     Figure::new(
         "fig3",
         "Figure 3. Trunk and leg angular velocity, film and simulation",
-        &format!("Segment angular velocities omega2 (trunk: heavy line, filled markers) and omega3 (legs: light line, open markers), counterclockwise positive: a press turns both clockwise. Film solid, simulation dashed; simulations turn them at constant velocity within each phase.{}", synthetic_note(presses)),
+        format!("Segment angular velocities omega2 (trunk: heavy line, filled markers) and omega3 (legs: light line, open markers), counterclockwise positive: a press turns both clockwise. Film solid, simulation dashed; simulations turn them at constant velocity within each phase.{}", synthetic_note(presses)),
         panels,
         3,
     )
@@ -290,7 +290,7 @@ fn fig4(presses: &[StudiedPress]) -> Figure {
     Figure::new(
         "fig4",
         "Figure 4. Centre of mass relative to the wrist",
-        &format!("Horizontal (x, + in the direction the gymnast faces at the start) and vertical (y) position of the whole-body CM from the wrist joint, from film, IP to FP; a ring marks each press's GHJF.{}", synthetic_note(presses)),
+        format!("Horizontal (x, + in the direction the gymnast faces at the start) and vertical (y) position of the whole-body CM from the wrist joint, from film, IP to FP; a ring marks each press's GHJF.{}", synthetic_note(presses)),
         vec![mk("CM x", "CM x from wrist (cm)", |f| 100.0 * f.cm.x), mk("CM y", "CM y from wrist (cm)", |f| 100.0 * f.cm.y)],
         2,
     )
@@ -327,7 +327,7 @@ fn fig5(presses: &[StudiedPress]) -> Figure {
     Figure::new(
         "fig5",
         "Figure 5. Wrist angle required to keep the CM above the wrist",
-        &format!("For the observed shoulder and hip angles, the wrist angle that puts the CM exactly above the wrist, against the actual wrist angle (counterclockwise from the right horizontal). Required below actual: the CM is behind the wrist, the gymnast under-balanced (leaning backward); required above actual: the CM in front, over-balanced (leaning forward).{}", synthetic_note(presses)),
+        format!("For the observed shoulder and hip angles, the wrist angle that puts the CM exactly above the wrist, against the actual wrist angle (counterclockwise from the right horizontal). Required below actual: the CM is behind the wrist, the gymnast under-balanced (leaning backward); required above actual: the CM in front, over-balanced (leaning forward).{}", synthetic_note(presses)),
         panels,
         3,
     )
@@ -430,7 +430,7 @@ fn fig6(presses: &[StudiedPress]) -> Figure {
     Figure::new(
         "fig6",
         "Figure 6. Shoulder joint torque, film and simulation",
-        &format!("Shoulder torque as a percentage of the torque that holds a planche (positive: the flexor effort of the planche), IP to FP; film solid, simulation dashed.{}{}", band_note(presses), synthetic_note(presses)),
+        format!("Shoulder torque as a percentage of the torque that holds a planche (positive: the flexor effort of the planche), IP to FP; film solid, simulation dashed.{}{}", band_note(presses), synthetic_note(presses)),
         panels,
         3,
     )
@@ -452,7 +452,7 @@ fn fig7(presses: &[StudiedPress]) -> Figure {
     Figure::new(
         "fig7",
         "Figure 7. Effect of a deeper pike",
-        &format!("Shoulder torque of the film (solid), of the simulation with similar body configurations (simul, dashed), and of simulations with the hip angle at GHJF smaller by the stated degrees (dotted), for the two completed presses with the largest hip angle at GHJF.{}{}", band_note(presses), synthetic_note(presses)),
+        format!("Shoulder torque of the film (solid), of the simulation with similar body configurations (simul, dashed), and of simulations with the hip angle at GHJF smaller by the stated degrees (dotted), for the two completed presses with the largest hip angle at GHJF.{}{}", band_note(presses), synthetic_note(presses)),
         panels,
         2,
     )
@@ -486,7 +486,7 @@ fn fig8(presses: &[StudiedPress]) -> Option<Figure> {
     Some(Figure::new(
         "fig8",
         "Figure 8. The press that did not complete",
-        &format!("Shoulder joint torque (sjt) and angular velocity of the trunk (heavy, filled markers) and legs (light, open markers), film (solid) and a simulation that completes the press to the handstand (dashed).{}", synthetic_note(presses)),
+        format!("Shoulder joint torque (sjt) and angular velocity of the trunk (heavy, filled markers) and legs (light, open markers), film (solid) and a simulation that completes the press to the handstand (dashed).{}", synthetic_note(presses)),
         panels,
         2,
     ))
