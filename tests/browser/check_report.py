@@ -33,11 +33,8 @@ def check(ok, what):
         failures.append(what)
 
 
-def open_page(browser, url, width, requests, errors):
-    """A fresh page of `width` px that records every request and every error."""
-    page = browser.new_page(viewport={"width": width, "height": 900})
-    page.on("console", lambda m: m.type == "error" and errors.append(f"console: {m.text}"))
-    page.on("pageerror", lambda e: errors.append(f"page error: {e}"))
+def router(requests):
+    """A route handler that records every request and lets only file: and data: through."""
 
     def route(r):
         requests.append(r.request.url)
@@ -46,7 +43,16 @@ def open_page(browser, url, width, requests, errors):
         else:
             r.abort()
 
-    page.route("**/*", route)
+    return route
+
+
+def open_page(browser, url, width, requests, errors):
+    """A fresh page of `width` px that records every request and every error."""
+    page = browser.new_page(viewport={"width": width, "height": 900})
+    page.on("console", lambda m: m.type == "error" and errors.append(f"console: {m.text}"))
+    page.on("pageerror", lambda e: errors.append(f"page error: {e}"))
+
+    page.route("**/*", router(requests))
     page.goto(url)
     page.wait_for_load_state("load")
     return page
@@ -129,8 +135,10 @@ def main():
         page.wait_for_timeout(400)
         played = explorer_state(page)
         page.locator(".ex-panel button").first.click()
-        check(played["stick"] != after["stick"] or played["clock"] != after["clock"],
-              "Play animates the figure")
+        check(
+            played["stick"] != after["stick"] or played["clock"] != after["clock"],
+            "Play animates the figure",
+        )
         page.locator(".ex-panel").first.screenshot(path=str(shots / "explorer.png"))
         page.close()
 
@@ -139,6 +147,22 @@ def main():
         check(width <= 400, f"phone: page {width} px wide at a 400 px viewport")
         phone.screenshot(path=str(shots / "phone.png"), full_page=True)
         phone.close()
+        # With scripts off the page still reads: figures and tables stay, the explorer
+        # says why it is empty.
+        context = browser.new_context(
+            java_script_enabled=False, viewport={"width": 1280, "height": 900}
+        )
+        static = context.new_page()
+        static.on("pageerror", lambda e: errors.append(f"page error (no script): {e}"))
+        static.route("**/*", router(requests))
+        static.goto(url)
+        figures = static.locator("figure svg").count()
+        note = static.locator("noscript").count()
+        check(
+            figures >= 10 and static.locator("table").count() >= 4 and note == 1,
+            f"scripts off: {figures} figure panels, tables and the explorer's note stay",
+        )
+        context.close()
         browser.close()
 
     foreign = [u for u in requests if not u.startswith(("file:", "data:"))]

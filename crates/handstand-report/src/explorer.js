@@ -95,7 +95,7 @@
     var g = press.film.ghjf;
     el("svg:line", { x1: sx(g), x2: sx(g), y1: MT, y2: PH - MB, stroke: "#777", "stroke-dasharray": "3 3" }, svg);
     el("svg:text", { x: sx(g) + 2, y: MT + 9, class: "ex-tick" }, svg).textContent = "GHJF";
-    var dots = [];
+    var dots = [], ends = [];
     lines.forEach(function (l) {
       kinds.forEach(function (k) {
         var s = press[k[0]], d = "";
@@ -111,10 +111,15 @@
         dots.push({ el: dot, series: s, key: l.key });
       });
       if (lines.length > 1) {
-        var s = press.film, last = s[l.key][s.t.length - 1];
-        el("svg:text", { x: sx(s.t[s.t.length - 1]) + 3, y: sy(last) + 3, class: "ex-tick" }, svg)
-          .textContent = l.name;
+        var s = press.film;
+        ends.push({ name: l.name, x: sx(s.t[s.t.length - 1]) + 3, y: sy(s[l.key][s.t.length - 1]) + 3 });
       }
+    });
+    // Name each curve at its end, moving names apart where the curves end together.
+    ends.sort(function (a, b) { return a.y - b.y; });
+    ends.forEach(function (e, i) {
+      if (i > 0) e.y = Math.max(e.y, ends[i - 1].y + 9);
+      el("svg:text", { x: e.x, y: e.y, class: "ex-tick" }, svg).textContent = e.name;
     });
     var cursor = el("svg:line", { y1: MT, y2: PH - MB, stroke: "#000", "stroke-width": 1, class: "ex-cursor" }, svg);
     return function (t) {
