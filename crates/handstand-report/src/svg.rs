@@ -19,6 +19,9 @@ const MARGIN_L: f64 = 64.0;
 const MARGIN_R: f64 = 16.0;
 const MARGIN_T: f64 = 34.0;
 const FONT: &str = "font-family=\"Helvetica, Arial, sans-serif\"";
+/// Points of a drawn line closer than this (px, in x and in y) to the one before are left
+/// out.
+const MIN_STEP_PX: f64 = 0.8;
 /// Markers along a curve (besides its GHJF ring).
 const MARKERS_PER_CURVE: usize = 6;
 
@@ -454,6 +457,22 @@ fn marker_indices(len: usize, place: usize) -> Vec<usize> {
         .collect()
 }
 
+/// A line's points (px) without those within `MIN_STEP_PX` of the point kept before them
+/// in both directions: they change nothing a reader sees, and a simulation sampled at 100 Hz
+/// would otherwise put several points on every pixel. The first and last points stay.
+fn visible_points(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut kept: Vec<(f64, f64)> = Vec::with_capacity(points.len());
+    for (i, &(x, y)) in points.iter().enumerate() {
+        let last = i + 1 == points.len();
+        match kept.last() {
+            Some(&(kx, ky))
+                if !last && (x - kx).abs() < MIN_STEP_PX && (y - ky).abs() < MIN_STEP_PX => {}
+            _ => kept.push((x, y)),
+        }
+    }
+    kept
+}
+
 /// Draws a line panel; `clip` is the id of its clip path, unique in the page.
 fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f64, clip: &str) {
     let plot_w = PANEL_W - MARGIN_L - MARGIN_R;
@@ -526,15 +545,10 @@ fn line_panel(out: &mut String, ox: f64, oy: f64, p: &LinePanel, legend_space: f
             .copied()
             .filter(|q| q.0.is_finite() && q.1.is_finite())
             .collect();
-        let mut d = String::with_capacity(finite.len() * 14);
-        for (i, (x, y)) in finite.iter().enumerate() {
-            let _ = write!(
-                d,
-                "{}{:.1},{:.1}",
-                if i == 0 { "M" } else { " L" },
-                sx(*x),
-                sy(*y)
-            );
+        let pixels: Vec<(f64, f64)> = finite.iter().map(|&(x, y)| (sx(x), sy(y))).collect();
+        let mut d = String::with_capacity(pixels.len() * 14);
+        for (i, (x, y)) in visible_points(&pixels).into_iter().enumerate() {
+            let _ = write!(d, "{}{x:.1},{y:.1}", if i == 0 { "M" } else { " L" });
         }
         let _ = write!(out, "<path d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" stroke-linejoin=\"round\"{} clip-path=\"url(#{clip})\"/>", s.color, s.width, dash(s.stroke));
         if let Some(m) = s.marker {
@@ -904,6 +918,16 @@ mod tests {
         assert!(svg.contains("GHJF of the curve"));
         // Markers (squares) along each curve and in each legend.
         assert!(svg.matches("<rect x=").count() >= 2 * 3 + 2);
+    }
+
+    #[test]
+    fn lines_keep_only_points_a_reader_can_see() {
+        // Quarter-pixel steps: every fourth point is the first at least 0.8 px on.
+        let dense: Vec<(f64, f64)> = (0..=40).map(|i| (0.25 * i as f64, 5.0)).collect();
+        let kept: Vec<f64> = visible_points(&dense).iter().map(|p| p.0).collect();
+        assert_eq!(kept, (0..=10).map(f64::from).collect::<Vec<_>>());
+        let jump = [(0.0, 0.0), (0.1, 3.0), (0.2, 3.1)];
+        assert_eq!(visible_points(&jump), jump.to_vec());
     }
 
     #[test]
