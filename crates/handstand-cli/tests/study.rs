@@ -64,11 +64,10 @@ fn study_writes_every_file_it_promises() {
             && html.contains("Verdict: <b>coordination</b>"),
         "subject 5's verdict"
     );
-    assert!(
-        !html.contains("http://")
-            || html.matches("http://").count()
-                == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(),
-        "self-contained: nothing fetched"
+    assert_eq!(
+        html.matches("http://").count(),
+        html.matches("http://www.w3.org/2000/svg").count(),
+        "self-contained: no URL but the SVG namespace (of the figures and the explorer's script)"
     );
     for claim in [
         "parabolic",

@@ -411,6 +411,9 @@ fn legend(out: &mut String, x0: f64, y0: f64, width: f64, items: &[LegendItem]) 
             }
             None => ghjf_ring(out, x + 13.0, y - 4.0),
         }
+        if item.label.is_empty() {
+            continue;
+        }
         let _ = write!(
             out,
             "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"11\" {FONT}>{}</text>",
