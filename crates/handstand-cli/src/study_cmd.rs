@@ -8,6 +8,7 @@ use crate::embedded::PRESSES;
 use crate::failure::{io_failure, Failure};
 use crate::simulate_cmd::write_simulation;
 use clap::Args;
+use handstand::paper::{PaperTable2, TABLE2};
 use handstand::study::study_press;
 use handstand::uncertainty::{assess, UncertaintyOptions};
 use handstand_io::read::{preprocess, Format, LoadedTrial, ReadOptions};
@@ -26,8 +27,9 @@ pub struct StudyArgs {
     pub out: PathBuf,
 
     /// A press of your own as TRIAL,SUBJECT.toml, the trial in any format analyze reads
-    /// (repeat for several). Without any, the
-    /// five SYNTHETIC example presses built into the program are studied.
+    /// (repeat for several); its simulation takes the film's timing. Without any, the
+    /// five SYNTHETIC example presses built into the program are studied, each simulated in
+    /// the paper's own simulation time (Table 2's parenthesized values).
     #[arg(long, value_name = "TRIAL.csv,SUBJECT.toml")]
     pub press: Vec<String>,
 
@@ -65,6 +67,8 @@ struct Source {
     label: String,
     file: PathBuf,
     synthetic: bool,
+    /// The paper's Table 2 column of the gymnast a built-in example is modeled on.
+    paper: Option<PaperTable2>,
     loaded: LoadedTrial,
     subject: handstand_io::subject_toml::LoadedSubject,
 }
@@ -73,7 +77,8 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
     if args.press.is_empty() {
         return PRESSES
             .iter()
-            .map(|p| {
+            .zip(TABLE2)
+            .map(|(p, paper)| {
                 let file = PathBuf::from(format!("examples/{}.csv (built in)", p.id));
                 let opts = ReadOptions {
                     max_gap_frames: args.input.max_gap,
@@ -91,6 +96,7 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
                     label: format!("Subject {n} (synthetic)"),
                     file,
                     synthetic: true,
+                    paper: Some(paper),
                     loaded,
                     subject,
                 })
@@ -122,6 +128,7 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
             label,
             file,
             synthetic,
+            paper: None,
             loaded,
             subject,
         });
@@ -152,6 +159,7 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
                 &opts,
                 args.sim_rate,
                 &args.hip_reduction,
+                s.paper.map(|t| t.simulation),
             )
             .map_err(|e| match e {
                 handstand::study::StudyError::Film(e) => placed(&s.file, &s.loaded, &s.subject, e),
@@ -178,6 +186,7 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
                 id: s.id.clone(),
                 label: s.label.clone(),
                 synthetic: s.synthetic,
+                paper: s.paper,
                 study,
                 optimal,
                 strength,

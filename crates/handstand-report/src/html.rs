@@ -84,11 +84,14 @@ fn paper_table(
             escape(r.parameter),
             escape(r.unit)
         );
-        for ((f, s), i) in r.values.iter().zip(&r.intervals) {
+        for (((f, s), i), paper) in r.values.iter().zip(&r.intervals).zip(&r.paper) {
             let band = i.map_or(String::new(), |(lo, hi)| {
                 format!(" <span class=\"small\">[{lo:.digits$}, {hi:.digits$}]</span>")
             });
-            let _ = write!(out, "<td>{f:.digits$}{band} ({s:.digits$})</td>");
+            let paper = paper.map_or(String::new(), |(pf, ps)| {
+                format!(" <span class=\"small\">paper {pf} ({ps})</span>")
+            });
+            let _ = write!(out, "<td>{f:.digits$}{band} ({s:.digits$}){paper}</td>");
         }
         out.push_str("</tr>");
     }
@@ -135,7 +138,7 @@ pub fn report(
             reductions.join(", ")
         )
     };
-    let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
+    let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing, or for the built-in examples the paper's simulation timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
 
     out.push_str("<h2>Findings of the paper, checked</h2><table><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th></tr>");
     for f in findings {

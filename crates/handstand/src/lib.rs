@@ -30,6 +30,7 @@ pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod lagrangian;
 pub mod optimal_press;
+pub mod paper;
 pub mod phases;
 pub mod plausibility;
 pub mod posture;

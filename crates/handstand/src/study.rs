@@ -3,6 +3,7 @@
 
 use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions, Trial};
 use crate::optimal_press::{optimize, GhjfShare, Objective, OptimizeError, PressProblem};
+use crate::paper::PaperTiming;
 use crate::phases::Phases;
 use crate::segments::Subject;
 use crate::strength::{check, Capacities, StrengthCheck, Verdict};
@@ -89,17 +90,24 @@ impl fmt::Display for StudyError {
 impl std::error::Error for StudyError {}
 
 /// Analyses a film, simulates it smoothly (`plan_like`), and simulates the hip variants.
+/// The simulation takes the film's timing, or `sim_timing` where given (the paper's own
+/// simulation times, Table 2's parenthesized values, for the presses modeled on its five).
 pub fn study_press(
     trial: &Trial,
     subject: &Subject,
     opts: &AnalysisOptions,
     sim_rate_hz: f64,
     reductions_deg: &[f64],
+    sim_timing: Option<PaperTiming>,
 ) -> Result<PressStudy, StudyError> {
     let film = analyze(trial, subject, opts).map_err(StudyError::Film)?;
     let lengths = film.model.links.map(|l| l.length_m);
     let (plan, completed) = plan_like(&film, sim_rate_hz)
         .ok_or_else(|| StudyError::NotAPress(film.phases.not_found.clone()))?;
+    let plan = match sim_timing {
+        Some(t) => plan.retimed(t.total_time_s, t.share_before_ghjf()),
+        None => plan,
+    };
     let simulation = simulate(subject, lengths, &plan).map_err(StudyError::Simulation)?;
     let hip_variants = hip_variants(subject, lengths, &plan, &simulation, reductions_deg)
         .map_err(StudyError::Simulation)?;
@@ -382,8 +390,17 @@ mod tests {
             cutoff: crate::analysis::CutoffChoice::None,
             ..Default::default()
         };
-        let st = study_press(&trial, &s, &opts, 100.0, &[5.0, 10.0]).unwrap();
+        let st = study_press(&trial, &s, &opts, 100.0, &[5.0, 10.0], None).unwrap();
         assert!(st.completed);
+        // Given the paper's timing of subject 4's simulation (5.4 s, 33 % to GHJF), the
+        // simulation takes it whatever the film's (6 s, 37 %), through the same postures.
+        let paper = crate::paper::TABLE2[3].simulation;
+        let retimed = study_press(&trial, &s, &opts, 100.0, &[], Some(paper)).unwrap();
+        let t = retimed.simulation.timing;
+        assert!((t.total_time_s.unwrap() - 5.4).abs() < 1e-9, "{t:?}");
+        assert!((t.pct_ip_to_ghjf.unwrap() - 33.0).abs() < 0.01, "{t:?}");
+        let g = |a: &Analysis| a.frames[a.phases.ghjf.unwrap()].hip_angle_rad;
+        assert!((g(&retimed.simulation) - g(&st.simulation)).abs() < 1e-9);
         assert!(
             (st.simulation.timing.total_time_s.unwrap() - st.film.timing.total_time_s.unwrap())
                 .abs()

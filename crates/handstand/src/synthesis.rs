@@ -101,6 +101,28 @@ impl PressPlan {
         self.keys.last().map_or(0.0, |k| k.time_s) - self.keys.first().map_or(0.0, |k| k.time_s)
     }
 
+    /// The same postures in another time: the keys up to GHJF squeezed or stretched
+    /// uniformly into `share_before_ghjf * total_time_s`, the keys after it into the rest
+    /// (how the paper's simulations took their own times, Table 2's parenthesized values).
+    pub fn retimed(&self, total_time_s: f64, share_before_ghjf: f64) -> Self {
+        let t0 = self.keys[0].time_s;
+        let (t_g, t_f) = (
+            self.keys[self.ghjf].time_s - t0,
+            self.total_time_s(),
+        );
+        let (new_g, new_f) = (share_before_ghjf * total_time_s, total_time_s);
+        let mut p = self.clone();
+        for (i, k) in p.keys.iter_mut().enumerate() {
+            let t = k.time_s - t0;
+            k.time_s = if i <= self.ghjf {
+                t * new_g / t_g
+            } else {
+                new_g + (t - t_g) * (new_f - new_g) / (t_f - t_g)
+            };
+        }
+        p
+    }
+
     /// The same plan with the hip angle at GHJF smaller by `reduction_rad`.
     pub fn with_ghjf_hip_reduced(&self, reduction_rad: f64) -> Self {
         let mut p = self.clone();
