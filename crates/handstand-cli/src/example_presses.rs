@@ -2,26 +2,34 @@
 //! reports of his five gymnasts. No public recording of a press exists: these are generated
 //! by the model itself (`handstand make-examples`), never measured.
 //!
-//! Each press is a plan for the simulator with
-//! - Table 2's total time and share before GHJF;
-//! - straight arms and flexed hips, from an L-support (IP) through a deep pike (GHJF) to
-//!   the handstand (FP), the postures MODEL.md §1 describes;
-//! - extra key postures inside each phase whose times are shifted from the even pace, by an
-//!   amount that differs between the gymnasts: the trunk and legs speed up and slow down,
-//!   the "fluctuations" the paper attributes to less skilled execution;
-//! - the CM held a few centimetres behind the wrist before GHJF and in front after;
-//! - subject 5 in a semi-straight body (hip barely below 80° at GHJF), with a rapid hip
-//!   extension right after GHJF while the shoulders lag, so that the press never reaches
-//!   the handstand (the paper's Figure 8);
+//! Each press follows what the paper's Results and Discussion say of its films:
+//! - the film's timing of Table 2 (total time, share before GHJF; `handstand::paper`);
+//! - straight arms and flexed hips, from an L-support (IP) through a pike (GHJF) to the
+//!   handstand (FP), the postures MODEL.md §1 describes (Table 1's values were lost);
+//! - the trunk's angular speed rising progressively to its largest before GHJF and
+//!   decreasing gradually thereafter; the legs' fairly constant in the first part of the
+//!   movement, peaking in its last third or fourth, and back to zero at FP (Figure 3);
+//! - a ripple on both speeds, differing between the gymnasts: the "fluctuations" that the
+//!   paper reads as less smooth execution (the same angle on trunk and legs, so that the hip
+//!   angle, and with it GHJF, is untouched);
+//! - the CM a few centimetres behind the wrist before GHJF and in front after (Figures 4
+//!   and 5), rising throughout;
+//! - subject 5 in a semi-straight body (hip near 80° at GHJF), with a rapid hip extension
+//!   right after GHJF while the shoulders lag, so that the press stops short of the handstand
+//!   (Figure 8);
 //!
 //! then sampled at 32 frames/s, as the paper's film, with 3 mm of Gaussian digitizing noise
 //! on every coordinate from a fixed seed, so that the files are reproducible to the byte.
 
 use handstand::analysis::Trial;
+use handstand::balance::{wrist_angle_for_cm_offset, wrist_angle_for_segments};
+use handstand::paper::{PaperTiming, TABLE2};
+use handstand::posture::segment_angles_from_joints;
 use handstand::profiles::Profile;
-use handstand::segments::{dempster, Subject};
+use handstand::segments::{dempster, BodyModel, Subject};
 use handstand::synthesis::{synthesize, KeyPosture, PressPlan, WristControl};
 use handstand::vec2::Vec2;
+use std::f64::consts::PI;
 
 /// One synthetic gymnast.
 pub struct ExampleGymnast {
@@ -30,17 +38,25 @@ pub struct ExampleGymnast {
     pub mass_kg: f64,
     /// Arms (wrist to shoulder), trunk (shoulder to hip), legs (hip to ankle), m.
     pub lengths_m: [f64; 3],
-    pub total_time_s: f64,
-    pub pct_ip_to_ghjf: f64,
-    /// (shoulder, hip) joint angles in degrees at IP, GHJF and FP.
+    /// The film's timing, Table 2 of the paper.
+    pub timing: PaperTiming,
+    /// (shoulder, hip) joint angles in degrees at IP and FP.
     pub ip_deg: (f64, f64),
-    pub ghjf_deg: (f64, f64),
     pub fp_deg: (f64, f64),
-    /// Key postures inside the phases: (fraction of the phase's time, fraction of its angle
-    /// change in S, in H). Times off the even pace make the velocity fluctuate.
-    pub before_ghjf: &'static [(f64, f64, f64)],
-    pub after_ghjf: &'static [(f64, f64, f64)],
-    /// Horizontal CM offset from the wrist inside each phase, m (negative: behind).
+    /// The hip joint angle at GHJF, degrees.
+    pub ghjf_hip_deg: f64,
+    /// Share of the trunk's turn from IP to FP done by GHJF.
+    pub trunk_share_at_ghjf: f64,
+    /// When the trunk turns fastest, as a fraction of the time from IP to GHJF.
+    pub trunk_peak_at: f64,
+    /// When the legs reach their steady speed, as a fraction of the time from IP to GHJF.
+    pub legs_steady_at: f64,
+    /// When the legs leave their steady speed and when they turn fastest, as fractions of
+    /// the time from IP to FP.
+    pub legs_rise: (f64, f64),
+    /// Ripple on the trunk and leg angles: amplitude (degrees) and cycles over the press.
+    pub fluctuation: (f64, f64),
+    /// Largest horizontal CM offset from the wrist before GHJF (negative: behind) and after, m.
     pub cm_behind_m: f64,
     pub cm_front_m: f64,
     pub seed: u64,
@@ -49,6 +65,11 @@ pub struct ExampleGymnast {
 pub const DIGITIZING_NOISE_M: f64 = 0.003;
 pub const FRAME_RATE_HZ: f64 = 32.0;
 pub const REST_S: f64 = 0.5;
+/// Spacing of the plan's key postures, s: dense enough that the quintic spline through them
+/// follows the designed speeds (whose content lies below 2 Hz).
+const KEY_SPACING_S: f64 = 0.125;
+/// How much the legs speed up over their "fairly constant" first part (Figure 3): 20 %.
+const LEGS_STEADY_GAIN: f64 = 1.2;
 
 pub const GYMNASTS: [ExampleGymnast; 5] = [
     ExampleGymnast {
@@ -56,13 +77,15 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         description: "modeled on subject 1 (international competitor): 6 s, 37 % to GHJF",
         mass_kg: 68.0,
         lengths_m: [0.60, 0.53, 0.92],
-        total_time_s: 6.0,
-        pct_ip_to_ghjf: 37.0,
+        timing: TABLE2[0].film,
         ip_deg: (12.0, 88.0),
-        ghjf_deg: (140.0, 38.0),
         fp_deg: (178.0, 178.0),
-        before_ghjf: &[(0.35, 0.22, 0.20), (0.70, 0.62, 0.60)],
-        after_ghjf: &[(0.35, 0.40, 0.22), (0.70, 0.78, 0.55)],
+        ghjf_hip_deg: 38.0,
+        trunk_share_at_ghjf: 0.7,
+        trunk_peak_at: 0.7,
+        legs_steady_at: 0.45,
+        legs_rise: (0.55, 0.78),
+        fluctuation: (1.5, 4.0),
         cm_behind_m: -0.025,
         cm_front_m: 0.02,
         seed: 1,
@@ -72,13 +95,15 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         description: "modeled on subject 2 (college competitor): 5.5 s, 33 % to GHJF",
         mass_kg: 72.0,
         lengths_m: [0.62, 0.55, 0.95],
-        total_time_s: 5.5,
-        pct_ip_to_ghjf: 33.0,
+        timing: TABLE2[1].film,
         ip_deg: (8.0, 95.0),
-        ghjf_deg: (135.0, 45.0),
         fp_deg: (177.0, 176.0),
-        before_ghjf: &[(0.35, 0.18, 0.22), (0.70, 0.60, 0.55)],
-        after_ghjf: &[(0.25, 0.33, 0.15), (0.55, 0.62, 0.38), (0.80, 0.86, 0.62)],
+        ghjf_hip_deg: 45.0,
+        trunk_share_at_ghjf: 0.65,
+        trunk_peak_at: 0.7,
+        legs_steady_at: 0.45,
+        legs_rise: (0.55, 0.75),
+        fluctuation: (2.0, 5.0),
         cm_behind_m: -0.03,
         cm_front_m: 0.025,
         seed: 2,
@@ -88,13 +113,15 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         description: "modeled on subject 3 (acrobat, the best press): 6 s, 35 % to GHJF",
         mass_kg: 60.0,
         lengths_m: [0.57, 0.50, 0.86],
-        total_time_s: 6.0,
-        pct_ip_to_ghjf: 35.0,
+        timing: TABLE2[2].film,
         ip_deg: (15.0, 85.0),
-        ghjf_deg: (145.0, 30.0),
         fp_deg: (179.0, 179.0),
-        before_ghjf: &[(0.50, 0.40, 0.38)],
-        after_ghjf: &[(0.60, 0.66, 0.45)],
+        ghjf_hip_deg: 30.0,
+        trunk_share_at_ghjf: 0.72,
+        trunk_peak_at: 0.72,
+        legs_steady_at: 0.45,
+        legs_rise: (0.55, 0.8),
+        fluctuation: (0.8, 3.0),
         cm_behind_m: -0.015,
         cm_front_m: 0.012,
         seed: 3,
@@ -104,13 +131,15 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         description: "modeled on subject 4 (college competitor, the least smooth of the three the paper plots): 5.3 s, 28 % to GHJF",
         mass_kg: 70.0,
         lengths_m: [0.61, 0.54, 0.93],
-        total_time_s: 5.3,
-        pct_ip_to_ghjf: 28.0,
+        timing: TABLE2[3].film,
         ip_deg: (10.0, 92.0),
-        ghjf_deg: (130.0, 48.0),
         fp_deg: (176.0, 177.0),
-        before_ghjf: &[(0.30, 0.12, 0.18), (0.60, 0.55, 0.42)],
-        after_ghjf: &[(0.20, 0.30, 0.08), (0.45, 0.48, 0.32), (0.75, 0.86, 0.48)],
+        ghjf_hip_deg: 48.0,
+        trunk_share_at_ghjf: 0.58,
+        trunk_peak_at: 0.7,
+        legs_steady_at: 0.45,
+        legs_rise: (0.5, 0.72),
+        fluctuation: (2.5, 5.0),
         cm_behind_m: -0.035,
         cm_front_m: 0.03,
         seed: 4,
@@ -120,18 +149,52 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         description: "modeled on subject 5 (novice, failed press: semi-straight body, rapid badly timed hip extension after GHJF): 3.7 s, 43 % to GHJF",
         mass_kg: 66.0,
         lengths_m: [0.60, 0.54, 0.92],
-        total_time_s: 3.7,
-        pct_ip_to_ghjf: 43.0,
+        timing: TABLE2[4].film,
         ip_deg: (5.0, 100.0),
-        ghjf_deg: (118.0, 78.0),
         fp_deg: (138.0, 172.0),
-        before_ghjf: &[(0.40, 0.45, 0.40)],
-        after_ghjf: &[(0.30, 0.30, 0.80), (0.75, 0.90, 0.97)],
+        ghjf_hip_deg: 78.0,
+        trunk_share_at_ghjf: 0.65,
+        trunk_peak_at: 0.7,
+        legs_steady_at: 0.45,
+        legs_rise: (0.47, 0.6),
+        fluctuation: (1.5, 3.0),
         cm_behind_m: -0.03,
         cm_front_m: 0.04,
         seed: 5,
     },
 ];
+
+/// An angular speed (rad/s) joined between knots (time s, speed) by smoothstep, zero
+/// outside them, and the angle it turns from the first knot.
+struct Speed(Vec<(f64, f64)>);
+
+impl Speed {
+    /// The speed at `t`.
+    fn at(&self, t: f64) -> f64 {
+        self.0
+            .windows(2)
+            .find(|w| t >= w[0].0 && t <= w[1].0)
+            .map_or(0.0, |w| {
+                let u = (t - w[0].0) / (w[1].0 - w[0].0);
+                w[0].1 + (w[1].1 - w[0].1) * u * u * (3.0 - 2.0 * u)
+            })
+    }
+
+    /// `integral of v dt` from the first knot to `t`: over a knot interval of width h from
+    /// v0 to v1, `v0 (t - t0) + (v1 - v0) h P(u)` with `P(u) = u^3 - u^4 / 2` the
+    /// integral of smoothstep.
+    fn turned_rad(&self, t: f64) -> f64 {
+        self.0
+            .windows(2)
+            .map(|w| {
+                let ((t0, v0), (t1, v1)) = (w[0], w[1]);
+                let h = t1 - t0;
+                let u = ((t - t0) / h).clamp(0.0, 1.0);
+                v0 * u * h + (v1 - v0) * h * (u * u * u - 0.5 * u * u * u * u)
+            })
+            .sum()
+    }
+}
 
 impl ExampleGymnast {
     pub fn subject(&self) -> Subject {
@@ -142,60 +205,122 @@ impl ExampleGymnast {
         s
     }
 
-    /// The plan of this gymnast's press, at 32 frames/s.
-    pub fn plan(&self) -> PressPlan {
+    fn model(&self) -> Result<BodyModel, String> {
+        self.subject()
+            .body_model(self.lengths_m)
+            .map_err(|e| format!("{}: {e}", self.id))
+    }
+
+    /// The plan of this gymnast's press, at 32 frames/s: key postures every
+    /// `KEY_SPACING_S` (and at GHJF) on the designed trunk and leg angles, joined by the
+    /// minimum-jerk spline, the wrist solved for the planned CM offset.
+    ///
+    /// The designed speeds (rad/s, trunk and legs both turning clockwise, theta decreasing),
+    /// with T the press time, tg the time to GHJF:
+    /// - legs: 0 at IP, a steady `a` from `legs_steady_at * tg` until `legs_rise.0 * T`, a peak
+    ///   `p3` at `legs_rise.1 * T`, 0 at FP;
+    /// - trunk: 0 at IP, a peak `p2` at `trunk_peak_at * tg`, `a` at GHJF (where trunk and legs
+    ///   turn alike, so the hip angle is smallest there), 0 once it has turned the rest;
+    ///
+    /// `a`, `p2`, `p3` and when the trunk stops follow from the angles each must turn in each
+    /// phase (the interval of smoothstep from v0 to v1 over h turns `h (v0 + v1) / 2`).
+    pub fn plan(&self) -> Result<PressPlan, String> {
+        let model = self.model()?;
+        let err = |what: &str| format!("{}: {what}", self.id);
         let d = f64::to_radians;
-        let t_ghjf = self.total_time_s * self.pct_ip_to_ghjf / 100.0;
-        let key = |t: f64, s: f64, h: f64, cm: f64| KeyPosture {
-            cm_x_m: cm,
-            ..KeyPosture::new(t, d(s), d(h))
+        let total = self.timing.total_time_s;
+        let tg = total * self.timing.share_before_ghjf();
+        let theta_at = |(s, h): (f64, f64)| {
+            wrist_angle_for_cm_offset(&model, d(s), d(h), 0.0)
+                .map(|t1| segment_angles_from_joints(t1, d(s), d(h)))
+                .ok_or_else(|| err("IP or FP cannot be balanced over the wrist"))
         };
-        let between =
-            |t0: f64, t1: f64, a: (f64, f64), b: (f64, f64), cm: f64, v: &(f64, f64, f64)| {
-                key(
-                    t0 + v.0 * (t1 - t0),
-                    a.0 + v.1 * (b.0 - a.0),
-                    a.1 + v.2 * (b.1 - a.1),
-                    cm,
-                )
-            };
-        let mut keys = vec![key(0.0, self.ip_deg.0, self.ip_deg.1, 0.0)];
-        keys.extend(
-            self.before_ghjf
-                .iter()
-                .map(|v| between(0.0, t_ghjf, self.ip_deg, self.ghjf_deg, self.cm_behind_m, v)),
-        );
+        let (ip, fp) = (theta_at(self.ip_deg)?, theta_at(self.fp_deg)?);
+        let trunk_total = ip[1] - fp[1];
+        let trunk_before = self.trunk_share_at_ghjf * trunk_total;
+        let theta2_g = ip[1] - trunk_before;
+        let legs_before = ip[2] - (theta2_g + PI - d(self.ghjf_hip_deg));
+        let legs_after = ip[2] - fp[2] - legs_before;
+
+        // The legs: 0 at IP, a at tr, gaining LEGS_STEADY_GAIN by tq (their speed still
+        // rising at GHJF, so that the hip angle has a clear smallest value there), a peak p3
+        // at tk, 0 at FP. Their turn by GHJF is linear in a.
+        let tr = self.legs_steady_at * tg;
+        let (tq, tk) = (self.legs_rise.0 * total, self.legs_rise.1 * total);
+        let legs_with = |a: f64, p3: f64| {
+            Speed(vec![
+                (0.0, 0.0),
+                (tr, a),
+                (tq, LEGS_STEADY_GAIN * a),
+                (tk, p3),
+                (total, 0.0),
+            ])
+        };
+        let a = legs_before / legs_with(1.0, 0.0).turned_rad(tg);
+        let after_with = |p3: f64| {
+            let l = legs_with(a, p3);
+            l.turned_rad(total) - l.turned_rad(tg)
+        };
+        // The turn after GHJF is linear in p3 too.
+        let (base, unit) = (after_with(0.0), after_with(1.0) - after_with(0.0));
+        let p3 = (legs_after - base) / unit;
+        let legs = legs_with(a, p3);
+        // The trunk: 0 at IP, a peak p2 at tp, the legs' speed at GHJF (where trunk and legs
+        // turn alike, the hip angle smallest), 0 at te once it has turned the rest.
+        let a_g = legs.at(tg);
+        let tp = self.trunk_peak_at * tg;
+        let p2 = (trunk_before - (tg - tp) * a_g / 2.0) / (tg / 2.0);
+        let te = tg + 2.0 * (trunk_total - trunk_before) / a_g;
+        if !(tr < tg && tg < tq && tq < tk && tk < total && te <= total && p2 > a_g && p3 > LEGS_STEADY_GAIN * a) {
+            return Err(err(&format!(
+                "the designed speeds do not fit the timing (legs {a:.2} rad/s at first, {a_g:.2} at GHJF, peak {p3:.2}; trunk peak {p2:.2}, stops at {te:.2} s of {total} s)"
+            )));
+        }
+        let trunk = Speed(vec![(0.0, 0.0), (tp, p2), (tg, a_g), (te, 0.0)]);
+        let (amp, cycles) = (d(self.fluctuation.0), self.fluctuation.1);
+        let ripple = |t: f64| amp * (PI * t / total).sin().powi(2) * (2.0 * PI * cycles * t / total).sin();
+        let cm_x = |t: f64| {
+            if t < tg {
+                self.cm_behind_m.abs() * -(PI * t / tg).sin()
+            } else {
+                self.cm_front_m * (PI * (t - tg) / (total - tg)).sin()
+            }
+        };
+        let key = |t: f64| -> Result<KeyPosture, String> {
+            let theta2 = ip[1] - trunk.turned_rad(t) + ripple(t);
+            let theta3 = ip[2] - legs.turned_rad(t) + ripple(t);
+            let x = cm_x(t);
+            let theta1 = wrist_angle_for_segments(&model, theta2, theta3, x)
+                .ok_or_else(|| err(&format!("t = {t:.3} s cannot be balanced")))?;
+            Ok(KeyPosture {
+                cm_x_m: x,
+                ..KeyPosture::new(t, theta1 + PI - theta2, theta2 + PI - theta3)
+            })
+        };
+        let spaced = |t0: f64, t1: f64| {
+            let n = ((t1 - t0) / KEY_SPACING_S).ceil() as usize;
+            (0..n).map(move |k| t0 + (t1 - t0) * k as f64 / n as f64)
+        };
+        let mut keys = spaced(0.0, tg).map(key).collect::<Result<Vec<_>, _>>()?;
         let ghjf = keys.len();
-        keys.push(key(t_ghjf, self.ghjf_deg.0, self.ghjf_deg.1, 0.0));
-        keys.extend(self.after_ghjf.iter().map(|v| {
-            between(
-                t_ghjf,
-                self.total_time_s,
-                self.ghjf_deg,
-                self.fp_deg,
-                self.cm_front_m,
-                v,
-            )
-        }));
-        keys.push(key(self.total_time_s, self.fp_deg.0, self.fp_deg.1, 0.005));
-        PressPlan {
+        for t in spaced(tg, total).chain([total]) {
+            keys.push(key(t)?);
+        }
+        Ok(PressPlan {
             keys,
             ghjf,
-            profile: Profile::ConstantVelocity { edge_s: 0.4 },
+            profile: Profile::MinimumJerk,
             wrist: WristControl::Balance,
             rest_before_s: REST_S,
             rest_after_s: REST_S,
             sample_rate_hz: FRAME_RATE_HZ,
-        }
+        })
     }
 
     /// The digitized press: the exact synthetic coordinates plus noise.
     pub fn trial(&self) -> Result<Trial, String> {
-        let model = self
-            .subject()
-            .body_model(self.lengths_m)
-            .map_err(|e| e.to_string())?;
-        let mut trial = synthesize(&model, &self.plan())
+        let model = self.model()?;
+        let mut trial = synthesize(&model, &self.plan()?)
             .map_err(|e| format!("{}: {e}", self.id))?
             .trial;
         let mut rng = SplitMix64(self.seed);
