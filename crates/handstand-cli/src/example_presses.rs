@@ -21,7 +21,7 @@
 //! then sampled at 32 frames/s, as the paper's film, with 3 mm of Gaussian digitizing noise
 //! on every coordinate from a fixed seed, so that the files are reproducible to the byte.
 
-use handstand::analysis::Trial;
+use handstand::analysis::{analyze, AnalysisOptions, Trial};
 use handstand::balance::{wrist_angle_for_cm_offset, wrist_angle_for_segments};
 use handstand::paper::{PaperTiming, TABLE2};
 use handstand::posture::segment_angles_from_joints;
@@ -49,7 +49,9 @@ pub struct ExampleGymnast {
     pub trunk_share_at_ghjf: f64,
     /// When the trunk turns fastest, as a fraction of the time from IP to GHJF.
     pub trunk_peak_at: f64,
-    /// When the legs reach their steady speed, as a fraction of the time from IP to GHJF.
+    /// When the legs start to turn and when they reach their steady speed, as fractions of
+    /// the time from IP to GHJF.
+    pub legs_start_at: f64,
     pub legs_steady_at: f64,
     /// When the legs leave their steady speed and when they turn fastest, as fractions of
     /// the time from IP to FP.
@@ -70,6 +72,10 @@ pub const REST_S: f64 = 0.5;
 const KEY_SPACING_S: f64 = 0.125;
 /// How much the legs speed up over their "fairly constant" first part (Figure 3): 20 %.
 const LEGS_STEADY_GAIN: f64 = 1.2;
+/// When the trunk starts slowing down towards GHJF, as a fraction of the time to GHJF.
+const TRUNK_DESCENT_LEAD: f64 = 0.3;
+/// Most plans tried to meet Table 2's timing as the analysis detects it.
+const CALIBRATION_ROUNDS: usize = 8;
 
 pub const GYMNASTS: [ExampleGymnast; 5] = [
     ExampleGymnast {
@@ -81,9 +87,10 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (12.0, 88.0),
         fp_deg: (178.0, 178.0),
         ghjf_hip_deg: 38.0,
-        trunk_share_at_ghjf: 0.7,
-        trunk_peak_at: 0.7,
-        legs_steady_at: 0.45,
+        trunk_share_at_ghjf: 0.65,
+        trunk_peak_at: 0.3,
+        legs_start_at: 0.1,
+        legs_steady_at: 0.5,
         legs_rise: (0.55, 0.78),
         fluctuation: (1.5, 4.0),
         cm_behind_m: -0.025,
@@ -99,9 +106,10 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (8.0, 95.0),
         fp_deg: (177.0, 176.0),
         ghjf_hip_deg: 45.0,
-        trunk_share_at_ghjf: 0.65,
-        trunk_peak_at: 0.7,
-        legs_steady_at: 0.45,
+        trunk_share_at_ghjf: 0.6,
+        trunk_peak_at: 0.3,
+        legs_start_at: 0.1,
+        legs_steady_at: 0.5,
         legs_rise: (0.55, 0.75),
         fluctuation: (2.0, 5.0),
         cm_behind_m: -0.03,
@@ -117,9 +125,10 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (15.0, 85.0),
         fp_deg: (179.0, 179.0),
         ghjf_hip_deg: 30.0,
-        trunk_share_at_ghjf: 0.72,
-        trunk_peak_at: 0.72,
-        legs_steady_at: 0.45,
+        trunk_share_at_ghjf: 0.65,
+        trunk_peak_at: 0.3,
+        legs_start_at: 0.1,
+        legs_steady_at: 0.5,
         legs_rise: (0.55, 0.8),
         fluctuation: (0.8, 3.0),
         cm_behind_m: -0.015,
@@ -135,9 +144,10 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (10.0, 92.0),
         fp_deg: (176.0, 177.0),
         ghjf_hip_deg: 48.0,
-        trunk_share_at_ghjf: 0.58,
-        trunk_peak_at: 0.7,
-        legs_steady_at: 0.45,
+        trunk_share_at_ghjf: 0.55,
+        trunk_peak_at: 0.3,
+        legs_start_at: 0.1,
+        legs_steady_at: 0.5,
         legs_rise: (0.5, 0.72),
         fluctuation: (2.5, 5.0),
         cm_behind_m: -0.035,
@@ -150,13 +160,14 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         mass_kg: 66.0,
         lengths_m: [0.60, 0.54, 0.92],
         timing: TABLE2[4].film,
-        ip_deg: (5.0, 100.0),
+        ip_deg: (15.0, 100.0),
         fp_deg: (138.0, 172.0),
         ghjf_hip_deg: 78.0,
-        trunk_share_at_ghjf: 0.65,
-        trunk_peak_at: 0.7,
-        legs_steady_at: 0.45,
-        legs_rise: (0.47, 0.6),
+        trunk_share_at_ghjf: 0.6,
+        trunk_peak_at: 0.5,
+        legs_start_at: 0.1,
+        legs_steady_at: 0.5,
+        legs_rise: (0.47, 0.52),
         fluctuation: (1.5, 3.0),
         cm_behind_m: -0.03,
         cm_front_m: 0.04,
@@ -224,12 +235,11 @@ impl ExampleGymnast {
     ///
     /// `a`, `p2`, `p3` and when the trunk stops follow from the angles each must turn in each
     /// phase (the interval of smoothstep from v0 to v1 over h turns `h (v0 + v1) / 2`).
-    pub fn plan(&self) -> Result<PressPlan, String> {
+    fn plan(&self, total_time_s: f64, ghjf_time_s: f64) -> Result<PressPlan, String> {
         let model = self.model()?;
         let err = |what: &str| format!("{}: {what}", self.id);
         let d = f64::to_radians;
-        let total = self.timing.total_time_s;
-        let tg = total * self.timing.share_before_ghjf();
+        let (total, tg) = (total_time_s, ghjf_time_s);
         let theta_at = |(s, h): (f64, f64)| {
             wrist_angle_for_cm_offset(&model, d(s), d(h), 0.0)
                 .map(|t1| segment_angles_from_joints(t1, d(s), d(h)))
@@ -242,7 +252,8 @@ impl ExampleGymnast {
         let legs_before = ip[2] - (theta2_g + PI - d(self.ghjf_hip_deg));
         let legs_after = ip[2] - fp[2] - legs_before;
 
-        // The legs: 0 at IP, a at tr, gaining LEGS_STEADY_GAIN by tq (their speed still
+        // The legs: still until `legs_start_at * tg` (the trunk turning alone first closes
+        // the pike and lifts the hips, where legs turning at once would lower the CM), a at tr, gaining LEGS_STEADY_GAIN by tq (their speed still
         // rising at GHJF, so that the hip angle has a clear smallest value there), a peak p3
         // at tk, 0 at FP. Their turn by GHJF is linear in a.
         let tr = self.legs_steady_at * tg;
@@ -250,6 +261,7 @@ impl ExampleGymnast {
         let legs_with = |a: f64, p3: f64| {
             Speed(vec![
                 (0.0, 0.0),
+                (self.legs_start_at * tg, 0.0),
                 (tr, a),
                 (tq, LEGS_STEADY_GAIN * a),
                 (tk, p3),
@@ -265,25 +277,47 @@ impl ExampleGymnast {
         let (base, unit) = (after_with(0.0), after_with(1.0) - after_with(0.0));
         let p3 = (legs_after - base) / unit;
         let legs = legs_with(a, p3);
-        // The trunk: 0 at IP, a peak p2 at tp, the legs' speed at GHJF (where trunk and legs
-        // turn alike, the hip angle smallest), 0 at te once it has turned the rest.
+        // The trunk: 0 at IP, a peak p2 at tp, c at tm = tg - TRUNK_DESCENT_LEAD tg, 0 at te.
+        // At GHJF it is slowing down to the legs' speed a_g (trunk and legs turn alike there,
+        // so the hip angle is smallest, and the trunk's slowing makes that smallest value
+        // sharp). Given te, c follows from the speed at GHJF and p2 from the turn by GHJF;
+        // te is where the whole turn is trunk_total (bisection).
         let a_g = legs.at(tg);
         let tp = self.trunk_peak_at * tg;
-        let p2 = (trunk_before - (tg - tp) * a_g / 2.0) / (tg / 2.0);
-        let te = tg + 2.0 * (trunk_total - trunk_before) / a_g;
-        if !(tr < tg && tg < tq && tq < tk && tk < total && te <= total && p2 > a_g && p3 > LEGS_STEADY_GAIN * a) {
+        let tm = tg - TRUNK_DESCENT_LEAD * tg;
+        let trunk_with = |te: f64| {
+            let descent = Speed(vec![(tm, 1.0), (te, 0.0)]);
+            let c = a_g / descent.at(tg);
+            let p2 = (trunk_before - c * (tm - tp) / 2.0 - c * descent.turned_rad(tg)) / (tm / 2.0);
+            Speed(vec![(0.0, 0.0), (tp, p2), (tm, c), (te, 0.0)])
+        };
+        let excess = |te: f64| trunk_with(te).turned_rad(total) - trunk_total;
+        let (mut lo, mut hi) = (tg + 1e-6, total);
+        if excess(lo).signum() == excess(hi).signum() {
+            return Err(err("no trunk speed turns the planned share by GHJF and stops by FP"));
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if excess(mid).signum() == excess(hi).signum() {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        let trunk = trunk_with(hi);
+        let (p2, c) = (trunk.0[1].1, trunk.0[2].1);
+        if !(tr < tg && tg < tq && tq < tk && tk < total && p2 > c && c > a_g && p3 > LEGS_STEADY_GAIN * a) {
             return Err(err(&format!(
-                "the designed speeds do not fit the timing (legs {a:.2} rad/s at first, {a_g:.2} at GHJF, peak {p3:.2}; trunk peak {p2:.2}, stops at {te:.2} s of {total} s)"
+                "the designed speeds do not fit the timing (legs {a:.2} rad/s at first, {a_g:.2} at GHJF, peak {p3:.2}; trunk peak {p2:.2}, {c:.2} before GHJF)"
             )));
         }
-        let trunk = Speed(vec![(0.0, 0.0), (tp, p2), (tg, a_g), (te, 0.0)]);
         let (amp, cycles) = (d(self.fluctuation.0), self.fluctuation.1);
         let ripple = |t: f64| amp * (PI * t / total).sin().powi(2) * (2.0 * PI * cycles * t / total).sin();
         let cm_x = |t: f64| {
             if t < tg {
-                self.cm_behind_m.abs() * -(PI * t / tg).sin()
+                -self.cm_behind_m.abs() * (PI * t / tg).sin().powi(2)
             } else {
-                self.cm_front_m * (PI * (t - tg) / (total - tg)).sin()
+                self.cm_front_m * (PI * (t - tg) / (total - tg)).sin().powi(2)
             }
         };
         let key = |t: f64| -> Result<KeyPosture, String> {
@@ -317,10 +351,46 @@ impl ExampleGymnast {
         })
     }
 
-    /// The digitized press: the exact synthetic coordinates plus noise.
+    /// The digitized press: the press planned to Table 2's timing as the analysis finds it.
+    /// The phase criteria (docs/PHASES.md) find IP, GHJF and FP on the filtered, noisy
+    /// coordinates, a few frames off the designed start, pike and stop (the speeds start and
+    /// stop gently, the hip angle is flat at its smallest); so the planned times are corrected
+    /// by what the default analysis (2 Hz) detects, until it detects the paper's times to the
+    /// nearest frame, at most `CALIBRATION_ROUNDS` times.
     pub fn trial(&self) -> Result<Trial, String> {
+        let target = (
+            self.timing.total_time_s,
+            self.timing.total_time_s * self.timing.share_before_ghjf(),
+        );
+        let subject = self.subject();
+        let half_frame = 0.5 / FRAME_RATE_HZ;
+        let mut planned = target;
+        let mut best: Option<(f64, Trial)> = None;
+        for _ in 0..CALIBRATION_ROUNDS {
+            let trial = self.digitized(&self.plan(planned.0, planned.1)?)?;
+            let a = analyze(&trial, &subject, &AnalysisOptions::default())
+                .map_err(|e| format!("{}: {e}", self.id))?;
+            let (Some(total), Some(pct)) = (a.timing.total_time_s, a.timing.pct_ip_to_ghjf) else {
+                return Err(format!("{}: the analysis finds no whole press", self.id));
+            };
+            let found = (total, total * pct / 100.0);
+            let miss = (target.0 - found.0, target.1 - found.1);
+            let worst = miss.0.abs().max(miss.1.abs());
+            if best.as_ref().is_none_or(|b| worst < b.0) {
+                best = Some((worst, trial));
+            }
+            if worst <= half_frame {
+                break;
+            }
+            planned = (planned.0 + miss.0, planned.1 + miss.1);
+        }
+        Ok(best.expect("at least one round").1)
+    }
+
+    /// The plan's exact coordinates plus the digitizing noise.
+    fn digitized(&self, plan: &PressPlan) -> Result<Trial, String> {
         let model = self.model()?;
-        let mut trial = synthesize(&model, &self.plan()?)
+        let mut trial = synthesize(&model, plan)
             .map_err(|e| format!("{}: {e}", self.id))?
             .trial;
         let mut rng = SplitMix64(self.seed);
