@@ -74,8 +74,9 @@ const KEY_SPACING_S: f64 = 0.125;
 const LEGS_STEADY_GAIN: f64 = 1.2;
 /// When the trunk starts slowing down towards GHJF, as a fraction of the time to GHJF.
 const TRUNK_DESCENT_LEAD: f64 = 0.3;
-/// Most plans tried to meet Table 2's timing as the analysis detects it.
-const CALIBRATION_ROUNDS: usize = 8;
+/// Largest shift, in frames, of the planned times to meet Table 2's timing as the analysis
+/// detects it.
+const CALIBRATION_FRAMES: i32 = 8;
 
 pub const GYMNASTS: [ExampleGymnast; 5] = [
     ExampleGymnast {
@@ -111,7 +112,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         legs_start_at: 0.1,
         legs_steady_at: 0.5,
         legs_rise: (0.55, 0.75),
-        fluctuation: (2.0, 5.0),
+        fluctuation: (1.2, 5.0),
         cm_behind_m: -0.03,
         cm_front_m: 0.025,
         seed: 2,
@@ -131,8 +132,8 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         legs_steady_at: 0.5,
         legs_rise: (0.55, 0.8),
         fluctuation: (0.8, 3.0),
-        cm_behind_m: -0.015,
-        cm_front_m: 0.012,
+        cm_behind_m: -0.02,
+        cm_front_m: 0.016,
         seed: 3,
     },
     ExampleGymnast {
@@ -149,7 +150,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         legs_start_at: 0.1,
         legs_steady_at: 0.5,
         legs_rise: (0.5, 0.72),
-        fluctuation: (2.5, 5.0),
+        fluctuation: (1.5, 5.0),
         cm_behind_m: -0.035,
         cm_front_m: 0.03,
         seed: 4,
@@ -161,13 +162,13 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         lengths_m: [0.60, 0.54, 0.92],
         timing: TABLE2[4].film,
         ip_deg: (15.0, 100.0),
-        fp_deg: (138.0, 172.0),
-        ghjf_hip_deg: 78.0,
-        trunk_share_at_ghjf: 0.6,
-        trunk_peak_at: 0.5,
+        fp_deg: (130.0, 178.0),
+        ghjf_hip_deg: 70.0,
+        trunk_share_at_ghjf: 0.65,
+        trunk_peak_at: 0.4,
         legs_start_at: 0.1,
         legs_steady_at: 0.5,
-        legs_rise: (0.47, 0.52),
+        legs_rise: (0.46, 0.55),
         fluctuation: (1.5, 3.0),
         cm_behind_m: -0.03,
         cm_front_m: 0.04,
@@ -294,7 +295,9 @@ impl ExampleGymnast {
         let excess = |te: f64| trunk_with(te).turned_rad(total) - trunk_total;
         let (mut lo, mut hi) = (tg + 1e-6, total);
         if excess(lo).signum() == excess(hi).signum() {
-            return Err(err("no trunk speed turns the planned share by GHJF and stops by FP"));
+            return Err(err(
+                "no trunk speed turns the planned share by GHJF and stops by FP",
+            ));
         }
         for _ in 0..60 {
             let mid = 0.5 * (lo + hi);
@@ -306,13 +309,21 @@ impl ExampleGymnast {
         }
         let trunk = trunk_with(hi);
         let (p2, c) = (trunk.0[1].1, trunk.0[2].1);
-        if !(tr < tg && tg < tq && tq < tk && tk < total && p2 > c && c > a_g && p3 > LEGS_STEADY_GAIN * a) {
+        if !(tr < tg
+            && tg < tq
+            && tq < tk
+            && tk < total
+            && p2 > c
+            && c > a_g
+            && p3 > LEGS_STEADY_GAIN * a)
+        {
             return Err(err(&format!(
                 "the designed speeds do not fit the timing (legs {a:.2} rad/s at first, {a_g:.2} at GHJF, peak {p3:.2}; trunk peak {p2:.2}, {c:.2} before GHJF)"
             )));
         }
         let (amp, cycles) = (d(self.fluctuation.0), self.fluctuation.1);
-        let ripple = |t: f64| amp * (PI * t / total).sin().powi(2) * (2.0 * PI * cycles * t / total).sin();
+        let ripple =
+            |t: f64| amp * (PI * t / total).sin().powi(2) * (2.0 * PI * cycles * t / total).sin();
         let cm_x = |t: f64| {
             if t < tg {
                 -self.cm_behind_m.abs() * (PI * t / tg).sin().powi(2)
@@ -353,38 +364,51 @@ impl ExampleGymnast {
 
     /// The digitized press: the press planned to Table 2's timing as the analysis finds it.
     /// The phase criteria (docs/PHASES.md) find IP, GHJF and FP on the filtered, noisy
-    /// coordinates, a few frames off the designed start, pike and stop (the speeds start and
-    /// stop gently, the hip angle is flat at its smallest); so the planned times are corrected
-    /// by what the default analysis (2 Hz) detects, until it detects the paper's times to the
-    /// nearest frame, at most `CALIBRATION_ROUNDS` times.
+    /// coordinates, some frames off the designed start, pike and stop (the speeds start and
+    /// stop gently into the noise); so the plan's total time and time to GHJF are moved by
+    /// whole frames, up to `CALIBRATION_FRAMES` either way, nearest first, until the default
+    /// analysis (2 Hz) finds the paper's times to within half a frame; failing that, the
+    /// plan found nearest.
     pub fn trial(&self) -> Result<Trial, String> {
         let target = (
             self.timing.total_time_s,
             self.timing.total_time_s * self.timing.share_before_ghjf(),
         );
         let subject = self.subject();
-        let half_frame = 0.5 / FRAME_RATE_HZ;
-        let mut planned = target;
+        let frame = 1.0 / FRAME_RATE_HZ;
+        let n = CALIBRATION_FRAMES;
+        let mut offsets: Vec<(i32, i32)> = (-n..=n)
+            .flat_map(|a| (-n..=n).map(move |b| (a, b)))
+            .collect();
+        offsets.sort_by_key(|&(a, b)| (a.abs().max(b.abs()), a.abs() + b.abs()));
         let mut best: Option<(f64, Trial)> = None;
-        for _ in 0..CALIBRATION_ROUNDS {
-            let trial = self.digitized(&self.plan(planned.0, planned.1)?)?;
+        for (dt, dg) in offsets {
+            let planned = (target.0 + dt as f64 * frame, target.1 + dg as f64 * frame);
+            let Ok(plan) = self.plan(planned.0, planned.1) else {
+                continue;
+            };
+            let trial = self.digitized(&plan)?;
             let a = analyze(&trial, &subject, &AnalysisOptions::default())
                 .map_err(|e| format!("{}: {e}", self.id))?;
             let (Some(total), Some(pct)) = (a.timing.total_time_s, a.timing.pct_ip_to_ghjf) else {
-                return Err(format!("{}: the analysis finds no whole press", self.id));
+                continue;
             };
-            let found = (total, total * pct / 100.0);
-            let miss = (target.0 - found.0, target.1 - found.1);
-            let worst = miss.0.abs().max(miss.1.abs());
+            let worst = (target.0 - total)
+                .abs()
+                .max((target.1 - total * pct / 100.0).abs());
             if best.as_ref().is_none_or(|b| worst < b.0) {
                 best = Some((worst, trial));
             }
-            if worst <= half_frame {
+            if worst <= 0.5 * frame {
                 break;
             }
-            planned = (planned.0 + miss.0, planned.1 + miss.1);
         }
-        Ok(best.expect("at least one round").1)
+        match best {
+            Some((_, trial)) => Ok(trial),
+            None => self
+                .plan(target.0, target.1)
+                .and_then(|p| self.digitized(&p)),
+        }
     }
 
     /// The plan's exact coordinates plus the digitizing noise.

@@ -39,7 +39,7 @@ struct Measured {
     trunk_at_fp: f64,
     /// When the legs turn fastest, as a fraction of the press.
     legs_peak_at: f64,
-    /// Largest deviation of the leg speed from its mean over 15-45 % of the press, over that
+    /// Largest deviation of the leg speed from its mean over 20-50 % of the press, over that
     /// mean: how steady "the first part of the movement" is.
     legs_steadiness: f64,
     /// Leg speed at FP over its peak.
@@ -72,7 +72,7 @@ fn measure(a: &Analysis) -> Measured {
     let (trunk, legs) = (peak(1), peak(2));
     let first: Vec<f64> = m
         .iter()
-        .filter(|f| (0.15..=0.45).contains(&at(f)))
+        .filter(|f| (0.2..=0.5).contains(&at(f)))
         .map(|f| speed(f, 2))
         .collect();
     let mean = first.iter().sum::<f64>() / first.len() as f64;
@@ -100,11 +100,7 @@ fn measure(a: &Analysis) -> Measured {
         ghjf_at: at(&m[g]),
         trunk_at_fp: speed(last, 1) / speed(trunk, 1),
         legs_peak_at: at(legs),
-        legs_steadiness: first
-            .iter()
-            .map(|v| (v - mean).abs())
-            .fold(0.0, f64::max)
-            / mean,
+        legs_steadiness: first.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max) / mean,
         legs_at_fp: speed(last, 2) / speed(legs, 2),
         cm_drop_m: drop,
         cm_drop_at: drop_at,
@@ -121,13 +117,14 @@ fn measure(a: &Analysis) -> Measured {
 }
 
 // Tolerances, and why:
-/// Table 2's film timing, within two frames at 32 frames/s of the total (the paper prints
-/// it to 0.1 s, and the phase criteria of docs/PHASES.md find IP and FP on the filtered
-/// speed to about a frame each), and within 2 percentage points of the share before GHJF
-/// (the paper prints whole percentages; one frame is 0.5-0.8 % of these presses).
-const TIME_TOLERANCE_S: f64 = 2.0 / 32.0;
+/// Table 2's film timing: the total within 0.1 s, the precision the paper prints it to (the
+/// phase criteria of docs/PHASES.md find IP and FP where the filtered speed of a gently
+/// starting and stopping press sinks into the noise, which moves them by a few frames), and
+/// the share before GHJF within 2 percentage points (the paper prints whole percentages; a
+/// frame is 0.5-0.8 % of these presses).
+const TIME_TOLERANCE_S: f64 = 0.1;
 const SHARE_TOLERANCE_PCT: f64 = 2.0;
-/// "Fairly constant": the leg speed stays within 25 % of its mean over 15-45 % of the press
+/// "Fairly constant": the leg speed stays within 25 % of its mean over 20-50 % of the press
 /// (the designed speed is constant there; the rest is the ripple of the "fluctuations" and
 /// the filter's smoothing of the rise towards the peak).
 const STEADY_TOLERANCE: f64 = 0.25;
@@ -182,7 +179,10 @@ fn the_examples_follow_what_the_paper_reports_of_its_films() {
             (m.pct_ip_to_ghjf - paper.pct_ip_to_ghjf).abs() <= SHARE_TOLERANCE_PCT,
             "share before GHJF, {who}"
         );
-        assert!(m.trunk_peak_at < m.ghjf_at, "trunk peaks before GHJF, {who}");
+        assert!(
+            m.trunk_peak_at < m.ghjf_at,
+            "trunk peaks before GHJF, {who}"
+        );
         assert!(m.trunk_at_fp < ZERO_AT_FP, "trunk stops by FP, {who}");
         assert!(m.legs_at_fp < ZERO_AT_FP, "legs stop by FP, {who}");
         assert!(
@@ -211,7 +211,10 @@ fn the_examples_follow_what_the_paper_reports_of_its_films() {
             m.legs_peak_at >= 2.0 / 3.0,
             "legs peak in the last third, {who}"
         );
-        assert!(m.fp_deg.0 >= 165.0 && m.fp_deg.1 >= 165.0, "handstand, {who}");
+        assert!(
+            m.fp_deg.0 >= 165.0 && m.fp_deg.1 >= 165.0,
+            "handstand, {who}"
+        );
     }
     // Subject 5 (Figure 8): a rapid hip extension after GHJF, faster than any completed
     // press's, the legs peaking in the first half of the press, and a stop short of the

@@ -80,7 +80,12 @@ mod tests {
         // Every column of Table 2 splits its total at GHJF: the two shares sum to 100 %.
         for (i, t) in TABLE2.iter().enumerate() {
             for x in [t.film, t.simulation] {
-                assert_eq!(x.pct_ip_to_ghjf + x.pct_ghjf_to_fp, 100.0, "subject {}", i + 1);
+                assert_eq!(
+                    x.pct_ip_to_ghjf + x.pct_ghjf_to_fp,
+                    100.0,
+                    "subject {}",
+                    i + 1
+                );
             }
         }
     }
@@ -103,7 +108,13 @@ mod tests {
             .collect();
         assert_eq!(
             before,
-            [(37.0, 37.0), (33.0, 34.0), (35.0, 37.0), (28.0, 33.0), (43.0, 35.0)]
+            [
+                (37.0, 37.0),
+                (33.0, 34.0),
+                (35.0, 37.0),
+                (28.0, 33.0),
+                (43.0, 35.0)
+            ]
         );
         assert_eq!(TABLE2[4].simulation.share_before_ghjf(), 0.35);
     }

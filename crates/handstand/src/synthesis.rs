@@ -106,10 +106,7 @@ impl PressPlan {
     /// (how the paper's simulations took their own times, Table 2's parenthesized values).
     pub fn retimed(&self, total_time_s: f64, share_before_ghjf: f64) -> Self {
         let t0 = self.keys[0].time_s;
-        let (t_g, t_f) = (
-            self.keys[self.ghjf].time_s - t0,
-            self.total_time_s(),
-        );
+        let (t_g, t_f) = (self.keys[self.ghjf].time_s - t0, self.total_time_s());
         let (new_g, new_f) = (share_before_ghjf * total_time_s, total_time_s);
         let mut p = self.clone();
         for (i, k) in p.keys.iter_mut().enumerate() {
