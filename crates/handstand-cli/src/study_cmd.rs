@@ -281,15 +281,15 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
             );
         }
         println!(
-            "  findings of the paper reproduced: {} of {}",
-            findings.iter().filter(|f| f.reproduced).count(),
-            findings.len()
+            "  findings of the paper: {}",
+            handstand_report::findings::headline(&findings)
         );
         for f in &findings {
             println!(
-                "    [{}] {}",
+                "    [{}] {} ({})",
                 if f.reproduced { "yes" } else { "no " },
-                f.claim
+                f.claim,
+                f.origin
             );
         }
         println!("  wrote {} (report.html, table1.csv, table2.csv, figures/, one folder per press) in {:.0} ms", args.out.display(), started.elapsed().as_secs_f64() * 1000.0);

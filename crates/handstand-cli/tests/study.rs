@@ -8,7 +8,7 @@ fn study_writes_every_file_it_promises() {
     let out = scratch("study_smoke");
     let stdout = ok(&["study", "--out", s(&out)]);
     assert!(
-        stdout.contains("SYNTHETIC") && stdout.contains("findings of the paper reproduced"),
+        stdout.contains("SYNTHETIC") && stdout.contains("findings reproduced; of them"),
         "{stdout}"
     );
     for f in ["report.html", "table1.csv", "table2.csv"] {
