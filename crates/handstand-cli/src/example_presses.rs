@@ -145,12 +145,12 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (10.0, 92.0),
         fp_deg: (176.0, 177.0),
         ghjf_hip_deg: 48.0,
-        trunk_share_at_ghjf: 0.55,
+        trunk_share_at_ghjf: 0.5,
         trunk_peak_at: 0.3,
         legs_start_at: 0.1,
         legs_steady_at: 0.5,
-        legs_rise: (0.5, 0.72),
-        fluctuation: (1.5, 5.0),
+        legs_rise: (0.45, 0.75),
+        fluctuation: (0.9, 5.0),
         cm_behind_m: -0.035,
         cm_front_m: 0.03,
         seed: 4,
@@ -177,32 +177,75 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
 ];
 
 /// An angular speed (rad/s) joined between knots (time s, speed) by smoothstep, zero
-/// outside them, and the angle it turns from the first knot.
-struct Speed(Vec<(f64, f64)>);
+/// outside them, and the angle it turns from the first knot. The first interval may start
+/// abruptly and the last stop abruptly instead (`e(u) = 2u - u^2`, `e(u) = u^2`: the speed
+/// leaves or reaches zero with a finite slope), so that the analysis finds the start and
+/// the stop of the movement to a frame, where a smoothstep fades into the digitizing noise.
+struct Speed {
+    knots: Vec<(f64, f64)>,
+    abrupt_start: bool,
+    abrupt_stop: bool,
+}
+
+/// How an interval goes from its first knot's speed to its second's.
+#[derive(Clone, Copy)]
+enum Ease {
+    Smooth,
+    Start,
+    Stop,
+}
+
+impl Ease {
+    /// The share `e(u)` of the change done at `u` in [0, 1], and its integral from 0 to u.
+    fn at(self, u: f64) -> (f64, f64) {
+        match self {
+            Ease::Smooth => (u * u * (3.0 - 2.0 * u), u * u * u - 0.5 * u * u * u * u),
+            Ease::Start => (u * (2.0 - u), u * u - u * u * u / 3.0),
+            Ease::Stop => (u * u, u * u * u / 3.0),
+        }
+    }
+}
 
 impl Speed {
+    fn smooth(knots: Vec<(f64, f64)>) -> Self {
+        Speed {
+            knots,
+            abrupt_start: false,
+            abrupt_stop: false,
+        }
+    }
+
+    fn intervals(&self) -> impl Iterator<Item = ((f64, f64), (f64, f64), Ease)> + '_ {
+        let n = self.knots.len() - 1;
+        self.knots.windows(2).enumerate().map(move |(k, w)| {
+            let ease = if k == 0 && self.abrupt_start {
+                Ease::Start
+            } else if k + 1 == n && self.abrupt_stop {
+                Ease::Stop
+            } else {
+                Ease::Smooth
+            };
+            (w[0], w[1], ease)
+        })
+    }
+
     /// The speed at `t`.
     fn at(&self, t: f64) -> f64 {
-        self.0
-            .windows(2)
-            .find(|w| t >= w[0].0 && t <= w[1].0)
-            .map_or(0.0, |w| {
-                let u = (t - w[0].0) / (w[1].0 - w[0].0);
-                w[0].1 + (w[1].1 - w[0].1) * u * u * (3.0 - 2.0 * u)
+        self.intervals()
+            .find(|((t0, _), (t1, _), _)| t >= *t0 && t <= *t1)
+            .map_or(0.0, |((t0, v0), (t1, v1), ease)| {
+                v0 + (v1 - v0) * ease.at((t - t0) / (t1 - t0)).0
             })
     }
 
-    /// `integral of v dt` from the first knot to `t`: over a knot interval of width h from
-    /// v0 to v1, `v0 (t - t0) + (v1 - v0) h P(u)` with `P(u) = u^3 - u^4 / 2` the
-    /// integral of smoothstep.
+    /// `integral of v dt` from the first knot to `t`: over an interval of width h from v0
+    /// to v1, `v0 (t - t0) + (v1 - v0) h E(u)` with E the integral of the ease.
     fn turned_rad(&self, t: f64) -> f64 {
-        self.0
-            .windows(2)
-            .map(|w| {
-                let ((t0, v0), (t1, v1)) = (w[0], w[1]);
+        self.intervals()
+            .map(|((t0, v0), (t1, v1), ease)| {
                 let h = t1 - t0;
                 let u = ((t - t0) / h).clamp(0.0, 1.0);
-                v0 * u * h + (v1 - v0) * h * (u * u * u - 0.5 * u * u * u * u)
+                v0 * u * h + (v1 - v0) * h * ease.at(u).1
             })
             .sum()
     }
@@ -259,8 +302,9 @@ impl ExampleGymnast {
         // at tk, 0 at FP. Their turn by GHJF is linear in a.
         let tr = self.legs_steady_at * tg;
         let (tq, tk) = (self.legs_rise.0 * total, self.legs_rise.1 * total);
-        let legs_with = |a: f64, p3: f64| {
-            Speed(vec![
+        let legs_with = |a: f64, p3: f64| Speed {
+            abrupt_stop: true,
+            ..Speed::smooth(vec![
                 (0.0, 0.0),
                 (self.legs_start_at * tg, 0.0),
                 (tr, a),
@@ -287,10 +331,13 @@ impl ExampleGymnast {
         let tp = self.trunk_peak_at * tg;
         let tm = tg - TRUNK_DESCENT_LEAD * tg;
         let trunk_with = |te: f64| {
-            let descent = Speed(vec![(tm, 1.0), (te, 0.0)]);
+            let descent = Speed::smooth(vec![(tm, 1.0), (te, 0.0)]);
             let c = a_g / descent.at(tg);
             let p2 = (trunk_before - c * (tm - tp) / 2.0 - c * descent.turned_rad(tg)) / (tm / 2.0);
-            Speed(vec![(0.0, 0.0), (tp, p2), (tm, c), (te, 0.0)])
+            Speed {
+                abrupt_start: true,
+                ..Speed::smooth(vec![(0.0, 0.0), (tp, p2), (tm, c), (te, 0.0)])
+            }
         };
         let excess = |te: f64| trunk_with(te).turned_rad(total) - trunk_total;
         let (mut lo, mut hi) = (tg + 1e-6, total);
@@ -308,7 +355,7 @@ impl ExampleGymnast {
             }
         }
         let trunk = trunk_with(hi);
-        let (p2, c) = (trunk.0[1].1, trunk.0[2].1);
+        let (p2, c) = (trunk.knots[1].1, trunk.knots[2].1);
         if !(tr < tg
             && tg < tq
             && tq < tk
