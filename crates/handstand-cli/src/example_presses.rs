@@ -133,7 +133,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         legs_rise: (0.55, 0.8),
         fluctuation: (0.8, 7.0),
         cm_behind_m: -0.02,
-        cm_front_m: 0.016,
+        cm_front_m: 0.025,
         seed: 3,
     },
     ExampleGymnast {
@@ -164,8 +164,8 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (15.0, 100.0),
         fp_deg: (130.0, 178.0),
         ghjf_hip_deg: 70.0,
-        trunk_share_at_ghjf: 0.65,
-        trunk_peak_at: 0.4,
+        trunk_share_at_ghjf: 0.6,
+        trunk_peak_at: 0.5,
         legs_start_at: 0.1,
         legs_steady_at: 0.5,
         legs_rise: (0.46, 0.55),
@@ -331,13 +331,14 @@ impl ExampleGymnast {
         let tp = self.trunk_peak_at * tg;
         let tm = tg - TRUNK_DESCENT_LEAD * tg;
         let trunk_with = |te: f64| {
-            let descent = Speed::smooth(vec![(tm, 1.0), (te, 0.0)]);
-            let c = a_g / descent.at(tg);
-            let p2 = (trunk_before - c * (tm - tp) / 2.0 - c * descent.turned_rad(tg)) / (tm / 2.0);
-            Speed {
+            let c = a_g / Speed::smooth(vec![(tm, 1.0), (te, 0.0)]).at(tg);
+            let with_peak = |p2: f64| Speed {
                 abrupt_start: true,
                 ..Speed::smooth(vec![(0.0, 0.0), (tp, p2), (tm, c), (te, 0.0)])
-            }
+            };
+            // The turn by GHJF is linear in p2.
+            let base = with_peak(0.0).turned_rad(tg);
+            with_peak((trunk_before - base) / (with_peak(1.0).turned_rad(tg) - base))
         };
         let excess = |te: f64| trunk_with(te).turned_rad(total) - trunk_total;
         let (mut lo, mut hi) = (tg + 1e-6, total);
