@@ -35,8 +35,8 @@ SOURCE = "examples/subject1.csv"
 COLUMNS = ["wrist_x", "wrist_y", "shoulder_x", "shoulder_y", "hip_x", "hip_y", "ankle_x", "ankle_y"]
 JOINTS = ["wrist", "shoulder", "hip", "ankle"]
 # Phases of examples/subject1.csv as `handstand analyze` reports them (README, "Analyse a press").
-GHJF_S = 2.719
-FP_S = 6.5
+GHJF_S = 2.688
+FP_S = 6.469
 MADE_BY = "made by tools/make_messy_corpus.py"
 SYNTHETIC = f"SYNTHETIC: derived from {SOURCE} (the project's model press, not a measurement), {MADE_BY}."
 
@@ -192,7 +192,7 @@ def units_cases(corpus, press):
         expected = (
             f"1: without `--units`: error: the digitized segment lengths are not human, and a factor of "
             f"{10**shift} would make them so: give `--units {flag}`. With `--units {flag}`: subject1's answer "
-            f"(shoulder peak 55 % of planche, IP 0.500 s, GHJF 2.719 s, FP 6.500 s)."
+            f"(shoulder peak 49 % of planche, IP 0.438 s, GHJF 2.688 s, FP 6.469 s)."
         )
         corpus.add(name, csv_text(comments, press.header.split(","), rows), what, expected, before)
 
@@ -273,7 +273,7 @@ def clock_cases(corpus, press):
         csv_text([SYNTHETIC, "Times rounded (halves up) to 0.01 s, 2 decimals, as spreadsheets round them; coordinates unchanged."], header, rows),
         "subject1 with its 32 frames/s times rounded to 0.01 s (steps of 30 and 40 ms)",
         "2: input_notes say a uniform 32 Hz clock was rebuilt from times rounded to 10 ms; the answer of "
-        "examples/subject1.csv (shoulder peak 55 %) within 1 % of planche.",
+        "examples/subject1.csv (shoulder peak 49 %) within 1 % of planche.",
         "exit 0 at 33.3 Hz, shoulder peak 95 % of planche, GHJF 2.750 s; a warning that steps vary by 33 %",
     )
 
@@ -476,7 +476,7 @@ def keypoint_cases(corpus, press):
             f"gymnast is not detected (only the coach is in `people`). The gymnast is the largest person of frame 0.",
             f"4: with `--fps 32 --scale {1 / PX_PER_M:g}`: the gymnast is followed throughout; frames 100-102 are a 3-frame gap, "
             "filled (default --max-gap 5) and listed in filled_gaps; the answer of examples/subject1.csv (shoulder "
-            "peak about 55 %) within the test's tolerance; never the coach.",
+            "peak about 49 %) within the test's tolerance; never the coach.",
             "exit 1, `phases out of order: IP at 3 s, GHJF at 3 s, FP at 3.3125 s`: the reader follows the coach from frame 100 on. With `--ip-time 0.5 --ghjf-time 2.719 --fp-time 6.5`: exit 0, 889 % of planche, 9.31 body weights, the wrist moving 2.4 m, no note but `222 frame(s) show more than one person`",
         ),
         (
@@ -640,7 +640,7 @@ def motion_cases(corpus, press):
         "subject1 with x -> -x: the gymnast faces -x",
         "3: `--facing auto` and `--facing -x`: mirrored (the summary says so), subject1's answer; "
         "`--facing +x`: taken as given, loads for every frame.",
-        "auto and `--facing=-x`: mirrored, subject1's answer (55 %); `--facing -x` (with a space) is refused by the "
+        "auto and `--facing=-x`: mirrored, subject1's answer (49 %); `--facing -x` (with a space) is refused by the "
         "argument parser (`unexpected argument '-x'`); `--facing=+x`: exit 1, `phases out of order`",
     )
 
@@ -687,12 +687,12 @@ The OpenPose JSON files carry the same in a top-level `comment` field (the reade
 `crates/handstand-io/src/formats/keypoints.rs`, reads only `people` and ignores other fields).
 Beside every trial `NAME.csv` (or folder `NAME/`) is `NAME.toml`, examples/subject1.toml's subject.
 
-Subject1 analysed by today's release build: shoulder peak 55 % of planche (-150.1 N m), IP 0.500 s,
-GHJF 2.719 s, FP 6.500 s; digitized median segment lengths {medians}.
+Subject1 analysed by today's release build: shoulder peak 49 % of planche (-132.7 N m), IP 0.438 s,
+GHJF 2.688 s, FP 6.469 s; digitized median segment lengths {medians}.
 
 The OpenPose press (`openpose_coach/`, `openpose_missing_files/`): {openpose} So `--scale {mpp}`
 (metres per pixel) gives the gymnast in metres, `--fps 32` the clock. Checked while making the
-corpus: all 225 frames of this gymnast, alone, analyse exactly like examples/subject1.csv.
+corpus: all 223 frames of this gymnast, alone, analyse exactly like examples/subject1.csv.
 
 "Expected" is what issue 7 asks for (its point number first); "before" is what the release build
 gave at commit c88a613, before issue 7's work.
