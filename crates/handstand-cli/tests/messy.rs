@@ -238,9 +238,9 @@ fn p1_subject_lengths_beyond_15_percent_warn_naming_both() {
     for w in expected {
         assert!(stdout.contains(&format!("  warning: {w}\n")), "{stdout}");
     }
-    assert_eq!(s["segments"]["arms"]["length_m"], 0.7207);
-    assert_eq!(s["segments"]["trunk"]["length_m"], 0.4242);
-    assert_eq!(s["segments"]["legs"]["length_m"], 1.104);
+    assert_eq!(s["segments"]["arms"]["length_m"], 0.7206);
+    assert_eq!(s["segments"]["trunk"]["length_m"], 0.4243);
+    assert_eq!(s["segments"]["legs"]["length_m"], 1.1041);
 }
 
 /// 1.1 / 0.9 / 1.1 x the digitized medians, within 15 %: the subject's lengths are used
@@ -252,7 +252,7 @@ fn p1_subject_lengths_within_15_percent_do_not_warn() {
     assert_eq!(s["warnings"], j!([]));
     assert!(!stdout.contains("warning"), "{stdout}");
     assert_eq!(s["segments"]["arms"]["length_m"], 0.6606);
-    assert_eq!(s["segments"]["trunk"]["length_m"], 0.4772);
+    assert_eq!(s["segments"]["trunk"]["length_m"], 0.4773);
     assert_eq!(s["segments"]["legs"]["length_m"], 1.0121);
 }
 
@@ -293,9 +293,9 @@ fn p2_a_240_fps_clock_rounded_to_1_ms_is_rebuilt() {
     let (exact, _) = analyze_messy(&exact_out, "exact_240fps.csv", &[]);
     assert_eq!(exact["input_notes"], j!([]));
     assert_eq!(exact["frames"], 1666);
-    // Within two 32 fps frames: the synthetic press starts and stops gently (its speeds
-    // rise from rest as t squared), so where the filtered speed leaves the noise, IP and FP,
-    // moves by a frame or two when the same press is sampled more finely.
+    // Within two 32 fps frames: IP is where the filtered speed leaves the rest's noise, and
+    // the finer sampling of the same synthetic press finds that 0.033 s earlier, just over
+    // one 32 fps frame.
     assert_clean_answer("exact 240 fps", &exact, reference, 2.0 * FRAME_32);
 
     let out = scratch("messy_rounded_240");
@@ -334,13 +334,13 @@ fn p3_half_a_press_gets_loads_and_ip() {
     let (reference, reference_out) = subject1();
     let out = scratch("messy_half_press");
     let (s, stdout) = analyze_messy(&out, "half_press.csv", &[]);
-    assert_loads_every_frame(&out, 88);
+    assert_loads_every_frame(&out, 87);
     assert_eq!(
         s["phases"],
-        j!({"ip": {"frame": 15, "time_s": 0.46875}, "ghjf": null, "fp": null})
+        j!({"ip": {"frame": 14, "time_s": 0.4375}, "ghjf": null, "fp": null})
     );
-    let fp = "the trial ends in the middle of the movement (trunk and legs at 0.73 rad/s, 53 % of their peak, at 2.719 s): no rest after it";
-    let ghjf = "the smallest hip angle from 0.469 s to 2.719 s, 38° at 2.719 s, is not a turning point: the hip angle is 88° at the start of that range and 38° at its end (the trial may stop or start at the deepest pike)";
+    let fp = "the trial ends in the middle of the movement (trunk and legs at 0.78 rad/s, 63 % of their peak, at 2.688 s): no rest after it";
+    let ghjf = "the smallest hip angle from 0.438 s to 2.688 s, 38° at 2.688 s, is not a turning point: the hip angle is 88° at the start of that range and 38° at its end (the trial may stop or start at the deepest pike)";
     assert_eq!(s["phases_not_found"], j!({"fp": fp, "ghjf": ghjf}));
     assert_eq!(
         s["warnings"],
@@ -362,7 +362,7 @@ fn p3_half_a_press_gets_loads_and_ip() {
     );
     // subject1's torque is largest after GHJF, where the half ends: the filter's edge at
     // the cut moves the last frames, by up to 3 % of planche.
-    let first_half = column(reference_out, "T_shoulder_pct_planche")[..88]
+    let first_half = column(reference_out, "T_shoulder_pct_planche")[..87]
         .iter()
         .fold(f64::MIN, |a, &b| a.max(b));
     let half_peak = s["peak_shoulder_pct_planche"].as_f64().unwrap();
@@ -380,11 +380,11 @@ fn p3_a_partial_phase_override_is_used_with_the_rest_detected() {
     let (s, _) = analyze_messy(&out, "half_press.csv", &["--fp-time", "2.7"]);
     assert_eq!(
         s["phases"],
-        j!({"ip": {"frame": 15, "time_s": 0.46875}, "ghjf": null, "fp": {"frame": 86, "time_s": 2.6875}})
+        j!({"ip": {"frame": 14, "time_s": 0.4375}, "ghjf": null, "fp": {"frame": 86, "time_s": 2.6875}})
     );
     assert_eq!(
         s["phases_not_found"],
-        j!({"ghjf": "the smallest hip angle from 0.469 s to 2.688 s, 38° at 2.688 s, is not a turning point: the hip angle is 88° at the start of that range and 38° at its end (the trial may stop or start at the deepest pike)"})
+        j!({"ghjf": "the smallest hip angle from 0.438 s to 2.688 s, 38° at 2.688 s, is not a turning point: the hip angle is 88° at the start of that range and 38° at its end (the trial may stop or start at the deepest pike)"})
     );
     let hip_at_fp = column(&out, "hip_angle_deg")[86];
     let table_hip = s["table1"]["fp"]["hip_angle_deg"].as_f64().unwrap();
@@ -394,7 +394,7 @@ fn p3_a_partial_phase_override_is_used_with_the_rest_detected() {
     );
     assert_eq!(
         s["table2"],
-        j!({"total_time_s": 2.2188, "pct_ip_to_ghjf": null, "pct_ghjf_to_fp": null})
+        j!({"total_time_s": 2.25, "pct_ip_to_ghjf": null, "pct_ghjf_to_fp": null})
     );
 }
 
@@ -405,13 +405,13 @@ fn p3_the_second_half_gets_loads_and_fp() {
     let (reference, _) = subject1();
     let out = scratch("messy_second_half");
     let (s, _) = analyze_messy(&out, "second_half.csv", &[]);
-    assert_loads_every_frame(&out, 136);
+    assert_loads_every_frame(&out, 137);
     assert_eq!(
         s["phases"],
-        j!({"ip": null, "ghjf": null, "fp": {"frame": 121, "time_s": 6.5}})
+        j!({"ip": null, "ghjf": null, "fp": {"frame": 121, "time_s": 6.46875}})
     );
-    let ip = "the trial starts in the middle of the movement (trunk and legs at 0.69 rad/s, 45 % of their peak, at 2.719 s): no rest before it";
-    let ghjf = "the smallest hip angle from 2.719 s to 6.500 s, 38° at 2.719 s, is not a turning point: the hip angle is 38° at the start of that range and 178° at its end (the trial may stop or start at the deepest pike)";
+    let ip = "the trial starts in the middle of the movement (trunk and legs at 0.71 rad/s, 55 % of their peak, at 2.688 s): no rest before it";
+    let ghjf = "the smallest hip angle from 2.688 s to 6.469 s, 38° at 2.688 s, is not a turning point: the hip angle is 38° at the start of that range and 178° at its end (the trial may stop or start at the deepest pike)";
     assert_eq!(s["phases_not_found"], j!({"ip": ip, "ghjf": ghjf}));
     assert_eq!(
         s["warnings"],
@@ -507,11 +507,11 @@ fn p3_mirrored_data_by_evidence_or_by_option() {
     let out = scratch("messy_mirrored_auto");
     let (s, _) = analyze_messy(&out, "mirrored.csv", &[]);
     assert_eq!(s["mirrored"], true);
-    assert_eq!(s["facing"], "facing -x found from the data: the hip is bent 143° with the legs on the -x side of the trunk at 2.625 s (the hip flexes forward only)");
+    assert_eq!(s["facing"], "facing -x found from the data: the hip is bent 143° with the legs on the -x side of the trunk at 2.562 s (the hip flexes forward only)");
     assert_eq!(s["warnings"], j!(["the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame"]));
     // subject1's torque is largest after GHJF, where the half ends: the filter's edge at
     // the cut moves the last frames, by up to 3 % of planche.
-    let first_half = column(reference_out, "T_shoulder_pct_planche")[..88]
+    let first_half = column(reference_out, "T_shoulder_pct_planche")[..87]
         .iter()
         .fold(f64::MIN, |a, &b| a.max(b));
     let half_peak = s["peak_shoulder_pct_planche"].as_f64().unwrap();
@@ -633,8 +633,8 @@ fn p4_openpose_missing_files_are_gaps_not_a_shift_of_time() {
 // ---- Point 5: one way in -----------------------------------------------------------------
 
 const LENGTH_JUMPS: [&str; 2] = [
-    "trunk length (shoulder to hip) departs from its median 0.530 m by more than 10 % in 2 frame(s), first at frame 96 (t = 3.000 s, 8.326 m): digitizing error or swapped markers?",
-    "legs length (hip to ankle) departs from its median 0.920 m by more than 10 % in 2 frame(s), first at frame 96 (t = 3.000 s, 8.890 m): digitizing error or swapped markers?",
+    "trunk length (shoulder to hip) departs from its median 0.530 m by more than 10 % in 2 frame(s), first at frame 96 (t = 3.000 s, 8.547 m): digitizing error or swapped markers?",
+    "legs length (hip to ankle) departs from its median 0.920 m by more than 10 % in 2 frame(s), first at frame 96 (t = 3.000 s, 9.100 m): digitizing error or swapped markers?",
 ];
 
 /// Without `--hampel` the lost decimal point (hip_y of frame 96, line 100) is kept and the
@@ -691,7 +691,7 @@ fn p5_scale_and_calibration_apply_to_a_csv() {
         (
             "cm",
             &["--calibrate-from-subject"][..],
-            "scale: 0.009996 m per file unit",
+            "scale: 0.009995 m per file unit",
         ),
     ] {
         let out = scratch(&format!("messy_{file}_scaled"));
