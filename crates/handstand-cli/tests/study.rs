@@ -209,6 +209,11 @@ fn simulate_like_a_film_writes_both_and_a_comparison() {
         s(&example("subject3.toml")),
         "--out",
         s(&out),
+        // At the film's 32 frames/s the simulation's frames fall on the film's phase times,
+        // so their postures there are the film's exactly (at 100/s they fall up to 5 ms off,
+        // a tenth of a degree where the shoulder turns fast at GHJF).
+        "--sim-rate",
+        "32",
         "-q",
     ]);
     let (film, sim) = (
