@@ -509,15 +509,9 @@ fn p3_mirrored_data_by_evidence_or_by_option() {
     assert_eq!(s["mirrored"], true);
     assert_eq!(s["facing"], "facing -x found from the data: the hip is bent 143° with the legs on the -x side of the trunk at 2.562 s (the hip flexes forward only)");
     assert_eq!(s["warnings"], j!(["the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame"]));
-    // subject1's torque is largest after GHJF, where the half ends: the filter's edge at
-    // the cut moves the last frames, by up to 3 % of planche.
-    let first_half = column(reference_out, "T_shoulder_pct_planche")[..87]
-        .iter()
-        .fold(f64::MIN, |a, &b| a.max(b));
-    let half_peak = s["peak_shoulder_pct_planche"].as_f64().unwrap();
-    assert!(
-        (half_peak - first_half).abs() < 3.0,
-        "{half_peak} vs {first_half}"
+    assert_eq!(
+        s["peak_shoulder_pct_planche"],
+        reference["peak_shoulder_pct_planche"]
     );
     assert_eq!(
         std::fs::read(out.join("timeseries.csv")).unwrap(),

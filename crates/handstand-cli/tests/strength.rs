@@ -116,7 +116,7 @@ fn utilisation_columns_are_demand_over_capacity() {
 #[test]
 fn verdicts_on_constructed_capacities() {
     // With constant capacities the utilisation scales as 1 / capacity: the example's film
-    // peaks at ~1.11 and its best press at ~0.55 (subject5_with_the_example_capacity...).
+    // peaks at ~1.13 and its best press at ~0.57 (subject5_with_the_example_capacity...).
     let dir = scratch("strength_verdicts");
     let strong = dir.join("strong");
     std::fs::create_dir_all(&strong).unwrap();
