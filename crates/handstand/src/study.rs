@@ -398,7 +398,11 @@ mod tests {
         let retimed = study_press(&trial, &s, &opts, 100.0, &[], Some(paper)).unwrap();
         let t = retimed.simulation.timing;
         assert!((t.total_time_s.unwrap() - 5.4).abs() < 1e-9, "{t:?}");
-        assert!((t.pct_ip_to_ghjf.unwrap() - 33.0).abs() < 0.01, "{t:?}");
+        // GHJF falls on the 100/s grid: within one sample (0.01 s of 5.4 s) of 33 %.
+        assert!(
+            (t.pct_ip_to_ghjf.unwrap() - 33.0).abs() <= 100.0 * 0.01 / 5.4,
+            "{t:?}"
+        );
         let g = |a: &Analysis| a.frames[a.phases.ghjf.unwrap()].hip_angle_rad;
         assert!((g(&retimed.simulation) - g(&st.simulation)).abs() < 1e-9);
         assert!(
