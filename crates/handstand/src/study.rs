@@ -404,7 +404,9 @@ mod tests {
             "{t:?}"
         );
         let g = |a: &Analysis| a.frames[a.phases.ghjf.unwrap()].hip_angle_rad;
-        assert!((g(&retimed.simulation) - g(&st.simulation)).abs() < 1e-9);
+        // The same pike at GHJF, to the second-order change of a minimum 2 ms off the key.
+        let pike = (g(&retimed.simulation) - g(&st.simulation)).abs();
+        assert!(pike < 1e-4, "{pike}");
         assert!(
             (st.simulation.timing.total_time_s.unwrap() - st.film.timing.total_time_s.unwrap())
                 .abs()
