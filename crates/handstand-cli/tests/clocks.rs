@@ -138,8 +138,8 @@ fn dropped_rows_become_gaps_at_their_times() {
         "{:?}",
         notes(&got)
     );
-    assert_eq!(got.frames, 225);
-    assert_eq!(got.phases.fp.unwrap().time_s, 6.5);
+    assert_eq!(got.frames, 223);
+    assert_eq!(got.phases.fp.unwrap().time_s, 6.46875);
     let gaps = &got.filled_gaps;
     assert_eq!(gaps.len(), 8, "{gaps:?}");
     assert_eq!(

@@ -81,7 +81,7 @@ fn paper_table(
             escape(r.parameter),
             escape(r.unit)
         );
-        for ((f, s), i) in r.values.iter().zip(&r.intervals) {
+        for (((f, s), i), paper) in r.values.iter().zip(&r.intervals).zip(&r.paper) {
             let band = i.map_or(String::new(), |(lo, hi)| {
                 format!(
                     " <span class=\"small\">[{}, {}]</span>",
@@ -89,9 +89,12 @@ fn paper_table(
                     fixed(hi, digits)
                 )
             });
+            let paper = paper.map_or(String::new(), |(pf, ps)| {
+                format!(" <span class=\"small\">paper {pf} ({ps})</span>")
+            });
             let _ = write!(
                 out,
-                "<td>{}{band} ({})</td>",
+                "<td>{}{band} ({}){paper}</td>",
                 fixed(*f, digits),
                 fixed(*s, digits)
             );
@@ -141,16 +144,16 @@ pub fn report(
             reductions.join(", ")
         )
     };
-    let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
+    let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing, or for the built-in examples the paper's simulation timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
 
-    out.push_str("<h2 id=\"findings\">Findings of the paper, checked</h2><div class=\"scroll\"><table><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th></tr>");
+    let _ = write!(out, "<h2 id=\"findings\">Findings of the paper, checked</h2><p>{}.</p><div class=\"scroll\"><table><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th><th class=\"l\">where it comes from</th><th class=\"l\">reproduced when</th></tr>", escape(&crate::findings::headline(findings)));
     for f in findings {
         let (class, word) = if f.reproduced {
             ("yes", "yes")
         } else {
             ("no", "no")
         };
-        let _ = write!(out, "<tr><td class=\"l\">{}</td><td class=\"l small\">{}</td><td class=\"{class}\">{word}</td></tr>", escape(f.claim), escape(&crate::format::without_negative_zeros(&f.measured)));
+        let _ = write!(out, "<tr><td class=\"l\">{}</td><td class=\"l small\">{}</td><td class=\"{class}\">{word}</td><td class=\"l small\">{}</td><td class=\"l small\">{}</td></tr>", escape(f.claim), escape(&crate::format::without_negative_zeros(&f.measured)), f.origin, escape(f.tolerance));
     }
     out.push_str("</table></div>");
 
