@@ -133,7 +133,7 @@
     };
   }
 
-  // The stick figure: film and simulation at time t, wrist on the bar at the origin.
+  // The stick figure: film and simulation at time t, the wrist at the origin.
   function stick(parent, press) {
     var xs = [], ys = [];
     ["film", "simulation"].forEach(function (k) {
@@ -168,14 +168,9 @@
     };
   }
 
-  var ROWS = [
-    ["shoulder angle S", "deg", "S", 1],
-    ["hip angle H", "deg", "H", 1],
-    ["wrist angle \u03b81", "deg", "W", 1],
-    ["shoulder torque", "% of planche", "T", 0],
-    ["CM x from wrist", "cm", "cmx", 1],
-    ["CM y from wrist", "cm", "cmy", 1]
-  ];
+  // The readout's rows, named and united by the columns of timeseries.csv (handstand_io::columns).
+  var ROWS = data.readout;
+  function row(key) { return ROWS.filter(function (r) { return r.key === key; })[0]; }
 
   function panel(host, initial) {
     var box = el("div", { class: "ex-panel" }, host);
@@ -203,7 +198,7 @@
         var cells = readout.rows[i + 1].cells;
         ["film", "simulation"].forEach(function (k, j) {
           var s = p[k];
-          cells[j + 1].textContent = state.t > s.t[s.t.length - 1] + 1e-9 ? "(ended)" : fmt(at(s, r[2], state.t), r[3]);
+          cells[j + 1].textContent = state.t > s.t[s.t.length - 1] + 1e-9 ? "(ended)" : fmt(at(s, r.key, state.t), r.decimals);
         });
       });
     }
@@ -217,7 +212,7 @@
       var fig = el("div", { class: "ex-fig" }, top);
       updaters.push(stick(fig, p));
       var legend = el("p", { class: "ex-legend" }, fig);
-      legend.textContent = (p.synthetic ? "SYNTHETIC press. " : "") + "Film solid, simulation dashed; wrist on the bar.";
+      legend.textContent = (p.synthetic ? "SYNTHETIC press. " : "") + "Film solid, simulation dashed; hands on the floor.";
       var side = el("div", { class: "ex-side" }, top);
       var controls = el("div", { class: "ex-controls" }, side);
       button = el("button", { type: "button" }, controls);
@@ -232,14 +227,15 @@
       ["", "film", "simulation"].forEach(function (h) { el("th", {}, hr).textContent = h; });
       ROWS.forEach(function (r) {
         var tr = readout.insertRow();
-        el("th", { class: "l" }, tr).textContent = r[0] + " (" + r[1] + ")";
+        var th = el("th", { class: "l", title: r.meaning }, tr);
+        th.textContent = r.label + " (" + r.unit + ")";
         tr.insertCell(); tr.insertCell();
       });
       var plots = el("div", { class: "ex-plots" }, body);
-      updaters.push(plot(plots, "shoulder torque", "% of planche", p, [{ key: "T", name: "T" }], state.tmax));
+      updaters.push(plot(plots, row("T").label, row("T").unit, p, [{ key: "T", name: "T" }], state.tmax));
       updaters.push(plot(plots, "joint angles", "deg", p,
         [{ key: "S", name: "S" }, { key: "H", name: "H" }, { key: "W", name: "\u03b81" }], state.tmax));
-      updaters.push(plot(plots, "CM x from wrist", "cm", p, [{ key: "cmx", name: "x" }], state.tmax));
+      updaters.push(plot(plots, row("cmx").label, row("cmx").unit, p, [{ key: "cmx", name: "x" }], state.tmax));
       show(0);
     }
 

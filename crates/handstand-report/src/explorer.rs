@@ -7,7 +7,8 @@ use crate::format::significant;
 use crate::style::{look, Kind};
 use crate::svg::Shape;
 use crate::{press, StudiedPress};
-use handstand::analysis::{Analysis, Frame};
+use handstand::analysis::Analysis;
+use handstand_io::columns::{column, Cell};
 use std::fmt::Write;
 
 /// Samples a series keeps in the page at most.
@@ -51,23 +52,105 @@ fn json_string(s: &str) -> String {
     out
 }
 
-/// A quantity of a frame, as the explorer shows it.
-type Quantity<'a> = dyn Fn(&Frame) -> f64 + 'a;
+/// A quantity at a frame index, as the explorer shows it.
+type Quantity<'a> = dyn Fn(usize) -> f64 + 'a;
+
+/// One row of the readout (and one curve's data): a `timeseries.csv` column, whose name,
+/// meaning and unit label it, shown under a short key and scaled to the unit shown.
+struct Readout {
+    key: &'static str,
+    column: &'static str,
+    scale: f64,
+    /// The unit shown when it is not the column's own (the CM in cm, not m).
+    unit: Option<&'static str>,
+    decimals: usize,
+}
+
+const READOUT: [Readout; 6] = [
+    Readout {
+        key: "S",
+        column: "shoulder_angle_deg",
+        scale: 1.0,
+        unit: None,
+        decimals: 1,
+    },
+    Readout {
+        key: "H",
+        column: "hip_angle_deg",
+        scale: 1.0,
+        unit: None,
+        decimals: 1,
+    },
+    Readout {
+        key: "W",
+        column: "theta1_deg",
+        scale: 1.0,
+        unit: None,
+        decimals: 1,
+    },
+    Readout {
+        key: "T",
+        column: "T_shoulder_pct_planche",
+        scale: 1.0,
+        unit: None,
+        decimals: 0,
+    },
+    Readout {
+        key: "cmx",
+        column: "cm_x_m",
+        scale: 100.0,
+        unit: Some("cm"),
+        decimals: 1,
+    },
+    Readout {
+        key: "cmy",
+        column: "cm_y_m",
+        scale: 100.0,
+        unit: Some("cm"),
+        decimals: 1,
+    },
+];
+
+fn readout_column(r: &Readout) -> &'static handstand_io::columns::Column {
+    column(r.column).expect("the readout names columns of timeseries.csv")
+}
+
+/// The readout's rows for the script: key, label (the column's meaning up to its
+/// parenthesis), the full meaning, unit and decimals.
+fn readout_json() -> String {
+    let rows: Vec<String> = READOUT
+        .iter()
+        .map(|r| {
+            let c = readout_column(r);
+            let label = c.meaning.split(" (").next().unwrap_or(c.meaning);
+            format!(
+                "{{\"key\":{},\"label\":{},\"meaning\":{},\"unit\":{},\"decimals\":{}}}",
+                json_string(r.key),
+                json_string(label),
+                json_string(c.meaning),
+                json_string(r.unit.unwrap_or(c.unit)),
+                r.decimals
+            )
+        })
+        .collect();
+    format!("[{}]", rows.join(","))
+}
 
 /// The quantities of one analysis, each a JSON array over `frames`.
 fn series_json(a: &Analysis) -> String {
     let ph = press(a);
     let t0 = a.frames[ph.ip].time_s;
     let frames = sample_frames(a);
-    let column = |get: &Quantity<'_>| {
+    let series = |get: &Quantity<'_>| {
         let values: Vec<String> = frames
             .iter()
-            .map(|&k| significant(get(&a.frames[k]), DIGITS))
+            .map(|&k| significant(get(k), DIGITS))
             .collect();
         format!("[{}]", values.join(","))
     };
-    let rel = |f: &Frame, j: usize, y: bool| {
-        let (p, w) = (f.posture.joints()[j], f.posture.wrist);
+    let rel = |k: usize, j: usize, y: bool| {
+        let posture = &a.frames[k].posture;
+        let (p, w) = (posture.joints()[j], posture.wrist);
         if y {
             p.y - w.y
         } else {
@@ -81,25 +164,27 @@ fn series_json(a: &Analysis) -> String {
         significant(a.frames[ph.ghjf].time_s - t0, DIGITS),
         significant(a.frames[ph.fp].time_s - t0, DIGITS)
     );
-    let columns: [(&str, &Quantity<'_>); 13] = [
-        ("t", &|f| f.time_s - t0),
-        ("sx", &|f| rel(f, 1, false)),
-        ("sy", &|f| rel(f, 1, true)),
-        ("hx", &|f| rel(f, 2, false)),
-        ("hy", &|f| rel(f, 2, true)),
-        ("ax", &|f| rel(f, 3, false)),
-        ("ay", &|f| rel(f, 3, true)),
-        ("S", &|f| f.shoulder_angle_rad.to_degrees()),
-        ("H", &|f| f.hip_angle_rad.to_degrees()),
-        ("W", &|f| f.theta_rad[0].to_degrees()),
-        ("T", &|f| f.shoulder_pct_planche),
-        ("cmx", &|f| 100.0 * f.cm.x),
-        ("cmy", &|f| 100.0 * f.cm.y),
+    let geometry: [(&str, &Quantity<'_>); 7] = [
+        ("t", &|k| a.frames[k].time_s - t0),
+        ("sx", &|k| rel(k, 1, false)),
+        ("sy", &|k| rel(k, 1, true)),
+        ("hx", &|k| rel(k, 2, false)),
+        ("hy", &|k| rel(k, 2, true)),
+        ("ax", &|k| rel(k, 3, false)),
+        ("ay", &|k| rel(k, 3, true)),
     ];
-    let body: Vec<String> = columns
+    let mut body: Vec<String> = geometry
         .iter()
-        .map(|(name, get)| format!("\"{name}\":{}", column(get)))
+        .map(|(name, get)| format!("\"{name}\":{}", series(get)))
         .collect();
+    for r in &READOUT {
+        let value = readout_column(r).value;
+        let get = |k: usize| match value(a, k) {
+            Cell::Number(v) => r.scale * v,
+            Cell::Text(_) => f64::NAN,
+        };
+        body.push(format!("\"{}\":{}", r.key, series(&get)));
+    }
     out.push_str(&body.join(","));
     out.push('}');
     out
@@ -132,9 +217,10 @@ pub fn data_json(presses: &[StudiedPress]) -> String {
         })
         .collect();
     format!(
-        "{{\"dash\":{{\"film\":{},\"simulation\":{}}},\"presses\":[{}]}}",
+        "{{\"dash\":{{\"film\":{},\"simulation\":{}}},\"readout\":{},\"presses\":[{}]}}",
         json_string(Kind::Film.stroke().dasharray()),
         json_string(Kind::Simulation.stroke().dasharray()),
+        readout_json(),
         items.join(",")
     )
 }
@@ -151,7 +237,7 @@ pub fn section(presses: &[StudiedPress]) -> String {
         ""
     };
     format!(
-        "<h2 id=\"explore\">Explore each press</h2><p class=\"small\">Pick a press in each panel to put two side by side. Play or drag the slider: the stick figure (film solid, simulation dashed, wrist on the bar) moves, a cursor follows it on the curves of that press, and the readout gives the values at that moment.{synthetic}</p><noscript><p class=\"note\">The explorer needs JavaScript. Figures 2 to 8 and the tables above show the same data.</p></noscript><div class=\"explorer\" data-explorer=\"1\"></div><script type=\"application/json\" id=\"explorer-data\">{}</script><script>{SCRIPT}</script>",
+        "<h2 id=\"explore\">Explore each press</h2><p class=\"small\">Pick a press in each panel to put two side by side. Play or drag the slider: the stick figure (film solid, simulation dashed, hands on the floor) moves, a cursor follows it on the curves of that press, and the readout gives the values at that moment.{synthetic}</p><noscript><p class=\"note\">The explorer needs JavaScript. Figures 2 to 8 and the tables above show the same data.</p></noscript><div class=\"explorer\" data-explorer=\"1\"></div><script type=\"application/json\" id=\"explorer-data\">{}</script><script>{SCRIPT}</script>",
         data_json(presses)
     )
 }
@@ -159,6 +245,20 @@ pub fn section(presses: &[StudiedPress]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_readout_is_named_and_united_by_the_timeseries_columns() {
+        let rows = readout_json();
+        assert!(rows.starts_with("[{\"key\":\"S\",\"label\":\"Shoulder joint angle S\",\"meaning\":\"Shoulder joint angle S (0 arms along the trunk, 180 overhead)\",\"unit\":\"deg\",\"decimals\":1}"), "{rows}");
+        assert!(rows.contains("{\"key\":\"cmx\",\"label\":\"Whole-body CM x\",\"meaning\":\"Whole-body CM x (0: above the wrist)\",\"unit\":\"cm\",\"decimals\":1}"), "{rows}");
+        assert!(
+            rows.contains(
+                "\"key\":\"T\",\"label\":\"Shoulder torque as a share of the planche's\""
+            ),
+            "{rows}"
+        );
+        assert_eq!(rows.matches("\"key\"").count(), READOUT.len());
+    }
 
     #[test]
     fn json_strings_cannot_close_the_script() {

@@ -189,7 +189,7 @@ fn fig2(presses: &[StudiedPress]) -> Figure {
     Figure::new(
         "fig2",
         "Figure 2. Stick-figure sequences, IP to GHJF to FP",
-        format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press; the wrist on the bar. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
+        format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press; the hands on the floor. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
         panels,
         1,
     )
