@@ -112,6 +112,15 @@ fn the_report_is_self_contained_with_unique_ids_and_an_explorer() {
                 "a sample at GHJF"
             );
         }
+        // The simulation keeps its CM exactly over the wrist: zeros, not round-off residue.
+        let sim_cm_x = p["simulation"]["cmx"].as_array().unwrap();
+        assert!(
+            sim_cm_x.iter().all(|v| v.as_f64() == Some(0.0)),
+            "{sim_cm_x:?}"
+        );
+        // The readout's labels and units come from timeseries.csv's columns.
+        assert_eq!(data["readout"][4]["label"], "Whole-body CM x");
+        assert_eq!(data["readout"][4]["unit"], "cm");
         // The arms: the shoulder sits an arm's length (about 0.5-0.7 m) from the wrist.
         let (sx, sy) = (&p["film"]["sx"], &p["film"]["sy"]);
         let arm = sx[0].as_f64().unwrap().hypot(sy[0].as_f64().unwrap());

@@ -14,6 +14,8 @@ use std::fmt::Write;
 /// Samples a series keeps in the page at most.
 pub const MAX_SAMPLES: usize = 200;
 const DIGITS: usize = 4;
+/// Values smaller than this are round-off of an exact zero (in m, degrees, % or cm).
+const ROUND_OFF: f64 = 1e-9;
 
 const SCRIPT: &str = include_str!("explorer.js");
 
@@ -144,7 +146,11 @@ fn series_json(a: &Analysis) -> String {
     let series = |get: &Quantity<'_>| {
         let values: Vec<String> = frames
             .iter()
-            .map(|&k| significant(get(k), DIGITS))
+            .map(|&k| {
+                // A simulation balances its CM exactly: its round-off residue (1e-15) is 0.
+                let v = get(k);
+                significant(if v.abs() < ROUND_OFF { 0.0 } else { v }, DIGITS)
+            })
             .collect();
         format!("[{}]", values.join(","))
     };

@@ -4,7 +4,10 @@
 use crate::StudiedPress;
 use handstand::analysis::Analysis;
 use handstand::paper::PaperTiming;
-use handstand::uncertainty::{Counted, Uncertainty};
+use handstand_io::summary::{
+    summary, uncertainty_summary, BandSummary, ByEvent, Summary, SummaryContext, Table1Bands,
+    Table1Row, Table2, Table2Bands,
+};
 
 /// One row: a label, its unit, and per press the (film, simulation) values.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,61 +24,76 @@ pub struct TableRow {
     pub paper: Vec<Option<(f64, f64)>>,
 }
 
-/// The rounded (p05, p95) of a band read off a press's bands.
-fn interval(
-    p: &StudiedPress,
-    get: impl Fn(&Uncertainty) -> &Counted,
-    convert: fn(f64) -> f64,
-    digits: i32,
-) -> Option<(f64, f64)> {
-    let b = get(p.film_bands.as_ref()?).band?;
-    Some((round(convert(b.p05), digits), round(convert(b.p95), digits)))
+/// The tables read each press as its `summary.json` reads, so that they equal the
+/// summaries the study writes beside them: the film's (with its bands) and the simulation's.
+struct Summaries {
+    film: Summary,
+    simulation: Summary,
 }
 
-/// Rounds as `summary.json` does, so the tables equal the summaries they come from.
-pub fn round(v: f64, digits: i32) -> f64 {
-    let s = 10f64.powi(digits);
-    (v * s).round() / s
+fn summaries(presses: &[StudiedPress]) -> Vec<Summaries> {
+    let of = |a: &Analysis| summary(a, &SummaryContext::default());
+    presses
+        .iter()
+        .map(|p| {
+            let mut film = of(&p.study.film);
+            film.uncertainty = p.film_bands.as_ref().map(uncertainty_summary);
+            Summaries {
+                film,
+                simulation: of(&p.study.simulation),
+            }
+        })
+        .collect()
 }
+
+fn interval(b: &BandSummary) -> Option<(f64, f64)> {
+    Some((b.p05?, b.p95?))
+}
+
+/// Table 1's rows: the paper's parameter names, with what each reads of a summary's
+/// posture and of its bands.
+type Table1Parameter = (
+    &'static str,
+    fn(&Table1Row) -> f64,
+    fn(&Table1Bands) -> &BandSummary,
+);
+const TABLE1_PARAMETERS: [Table1Parameter; 4] = [
+    ("Wrist JA", |r| r.wrist_angle_deg, |b| &b.wrist_angle_deg),
+    (
+        "Shoulder JA",
+        |r| r.shoulder_angle_deg,
+        |b| &b.shoulder_angle_deg,
+    ),
+    ("Hip JA", |r| r.hip_angle_deg, |b| &b.hip_angle_deg),
+    ("CM position", |r| r.cm_angle_deg, |b| &b.cm_angle_deg),
+];
+
+/// The paper's events, with what each reads of a summary's table and bands.
+type Event<T> = (&'static str, fn(&ByEvent<T>) -> &T);
+const EVENTS_ROWS: [Event<Option<Table1Row>>; 3] =
+    [("IP", |e| &e.ip), ("GHJF", |e| &e.ghjf), ("FP", |e| &e.fp)];
+const EVENTS_BANDS: [Event<Table1Bands>; 3] =
+    [("IP", |e| &e.ip), ("GHJF", |e| &e.ghjf), ("FP", |e| &e.fp)];
 
 /// Table 1: wrist, shoulder and hip joint angles and CM position at IP, GHJF and FP.
 pub fn table1(presses: &[StudiedPress]) -> Vec<TableRow> {
+    let all = summaries(presses);
     let mut rows = Vec::new();
-    let Some(first) = presses.first() else {
-        return rows;
-    };
-    for (e, (event, _)) in first.study.film.phase_frames().into_iter().enumerate() {
-        for (r, (parameter, _)) in first
-            .study
-            .film
-            .phase_posture(0)
-            .rows()
-            .into_iter()
-            .enumerate()
-        {
-            let v = |a: &Analysis| {
-                round(
-                    a.phase_posture({
-                        let p = crate::press(a);
-                        [p.ip, p.ghjf, p.fp][e]
-                    })
-                    .rows()[r]
-                        .1
-                        .to_degrees(),
-                    3,
-                )
-            };
+    for ((event, row_at), (_, bands_at)) in EVENTS_ROWS.iter().zip(EVENTS_BANDS) {
+        for (parameter, value, band) in TABLE1_PARAMETERS {
+            // Studied presses have all three phases (`crate::press`), so every row is there.
+            let v = |s: &Summary| row_at(&s.table1).as_ref().map_or(f64::NAN, value);
             rows.push(TableRow {
                 group: format!("At {event}"),
                 parameter,
                 unit: "deg",
-                values: presses
+                values: all.iter().map(|s| (v(&s.film), v(&s.simulation))).collect(),
+                intervals: all
                     .iter()
-                    .map(|p| (v(&p.study.film), v(&p.study.simulation)))
-                    .collect(),
-                intervals: presses
-                    .iter()
-                    .map(|p| interval(p, |u| &u.table1[e][r], f64::to_degrees, 3))
+                    .map(|s| {
+                        let u = s.film.uncertainty.as_ref()?;
+                        interval(band(bands_at(&u.table1)))
+                    })
                     .collect(),
                 paper: vec![None; presses.len()],
             });
@@ -86,30 +104,28 @@ pub fn table1(presses: &[StudiedPress]) -> Vec<TableRow> {
 
 /// Table 2: total time and the shares before and after GHJF.
 pub fn table2(presses: &[StudiedPress]) -> Vec<TableRow> {
+    let all = summaries(presses);
     let row = |parameter,
                unit,
-               digits,
-               get: fn(&Analysis) -> f64,
-               r: usize,
+               get: fn(&Table2) -> Option<f64>,
+               band: fn(&Table2Bands) -> &BandSummary,
                printed: fn(&PaperTiming) -> f64| TableRow {
         paper: presses
             .iter()
             .map(|p| p.paper.map(|t| (printed(&t.film), printed(&t.simulation))))
             .collect(),
-        intervals: presses
+        intervals: all
             .iter()
-            .map(|p| interval(p, |u| &u.table2[r], |x| x, digits))
+            .map(|s| interval(band(&s.film.uncertainty.as_ref()?.table2)))
             .collect(),
         group: String::new(),
         parameter,
         unit,
-        values: presses
+        values: all
             .iter()
-            .map(|p| {
-                (
-                    round(get(&p.study.film), digits),
-                    round(get(&p.study.simulation), digits),
-                )
+            .map(|s| {
+                let v = |s: &Summary| get(&s.table2).unwrap_or(f64::NAN);
+                (v(&s.film), v(&s.simulation))
             })
             .collect(),
     };
@@ -117,25 +133,22 @@ pub fn table2(presses: &[StudiedPress]) -> Vec<TableRow> {
         row(
             "Tot. time (TT)",
             "s",
-            4,
-            |a| a.timing.total_time_s.unwrap_or(f64::NAN),
-            0,
+            |t| t.total_time_s,
+            |b| &b.total_time_s,
             |t| t.total_time_s,
         ),
         row(
             "% of TT from IP to GHJF",
             "%",
-            2,
-            |a| a.timing.pct_ip_to_ghjf.unwrap_or(f64::NAN),
-            1,
+            |t| t.pct_ip_to_ghjf,
+            |b| &b.pct_ip_to_ghjf,
             |t| t.pct_ip_to_ghjf,
         ),
         row(
             "% of TT from GHJF to FP",
             "%",
-            2,
-            |a| a.timing.pct_ghjf_to_fp.unwrap_or(f64::NAN),
-            2,
+            |t| t.pct_ghjf_to_fp,
+            |b| &b.pct_ghjf_to_fp,
             |t| t.pct_ghjf_to_fp,
         ),
     ]
