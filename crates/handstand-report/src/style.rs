@@ -50,6 +50,17 @@ pub enum Kind {
 }
 
 impl Kind {
+    /// Every line style the figures use, as the key lists them (two hip variants: the
+    /// styles alternate beyond).
+    pub const KEYED: [Kind; 6] = [
+        Kind::Film,
+        Kind::Simulation,
+        Kind::HipVariant(0),
+        Kind::HipVariant(1),
+        Kind::Optimal,
+        Kind::Required,
+    ];
+
     pub fn stroke(self) -> Stroke {
         match self {
             Kind::Film => Stroke::Solid,
@@ -111,17 +122,7 @@ pub fn key(presses: &[StudiedPress]) -> Vec<LegendItem> {
                 .with_marker(Marker::filled(l.shape))
         })
         .collect();
-    items.extend(
-        [
-            Kind::Film,
-            Kind::Simulation,
-            Kind::HipVariant(0),
-            Kind::HipVariant(1),
-            Kind::Optimal,
-            Kind::Required,
-        ]
-        .map(|k| LegendItem::line(k.name(), grey, k.stroke(), 1.8)),
-    );
+    items.extend(Kind::KEYED.map(|k| LegendItem::line(k.name(), grey, k.stroke(), 1.8)));
     items.push(
         LegendItem::line("trunk", grey, Stroke::Solid, Segment::Trunk.width())
             .with_marker(Segment::Trunk.marker(look_at(0))),
@@ -140,14 +141,7 @@ mod tests {
 
     #[test]
     fn every_kind_has_its_own_line_style() {
-        let kinds = [
-            Kind::Film,
-            Kind::Simulation,
-            Kind::HipVariant(0),
-            Kind::HipVariant(1),
-            Kind::Optimal,
-            Kind::Required,
-        ];
+        let kinds = Kind::KEYED;
         for (i, a) in kinds.iter().enumerate() {
             for b in &kinds[i + 1..] {
                 assert_ne!(a.stroke(), b.stroke(), "{a:?} and {b:?}");
