@@ -146,14 +146,14 @@ pub fn report(
     };
     let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing, or for the built-in examples the paper's simulation timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
 
-    let _ = write!(out, "<h2 id=\"findings\">Findings of the paper, checked</h2><p>{}.</p><div class=\"scroll\"><table><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th><th class=\"l\">where it comes from</th><th class=\"l\">reproduced when</th></tr>", escape(&crate::findings::headline(findings)));
+    let _ = write!(out, "<h2 id=\"findings\">Findings of the paper, checked</h2><p>{}.</p><div class=\"scroll\"><table class=\"findings\"><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th><th class=\"l\">where it comes from</th><th class=\"l\">reproduced when</th></tr>", escape(&crate::findings::headline(findings)));
     for f in findings {
         let (class, word) = if f.reproduced {
             ("yes", "yes")
         } else {
             ("no", "no")
         };
-        let _ = write!(out, "<tr><td class=\"l\">{}</td><td class=\"l small\">{}</td><td class=\"{class}\">{word}</td><td class=\"l small\">{}</td><td class=\"l small\">{}</td></tr>", escape(f.claim), escape(&crate::format::without_negative_zeros(&f.measured)), f.origin, escape(f.tolerance));
+        let _ = write!(out, "<tr><td class=\"l claim\">{}</td><td class=\"l small\" data-label=\"this run\">{}</td><td class=\"{class}\" data-label=\"reproduced\">{word}</td><td class=\"l small\" data-label=\"where it comes from\">{}</td><td class=\"l small\" data-label=\"reproduced when\">{}</td></tr>", escape(f.claim), escape(&crate::format::without_negative_zeros(&f.measured)), f.origin, escape(f.tolerance));
     }
     out.push_str("</table></div>");
 
