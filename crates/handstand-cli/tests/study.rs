@@ -125,6 +125,29 @@ fn study_tables_match_the_summaries_they_come_from() {
                 assert_eq!(Some(v), k, "subject{n} {kind} {param}");
             }
         }
+        // The film's 5-95 % band, as its summary.json gives it (the study's default draws).
+        let film = summary(&out.join(format!("subject{n}/film/summary.json")));
+        let bands = film.uncertainty.expect("the study draws bands by default");
+        let band_columns = |header: &[String]| {
+            let at = |suffix: &str| {
+                header
+                    .iter()
+                    .position(|h| *h == format!("subject{n}_film_{suffix}"))
+                    .unwrap()
+            };
+            (at("p05"), at("p95"))
+        };
+        let (lo1, hi1) = band_columns(&h1);
+        let shoulder = &bands.table1.ghjf.shoulder_angle_deg;
+        let cells = row(&t1, "At GHJF", "Shoulder JA");
+        assert_eq!(cells[lo1].parse::<f64>().ok(), shoulder.p05);
+        assert_eq!(cells[hi1].parse::<f64>().ok(), shoulder.p95);
+        let (lo2, hi2) = band_columns(&h2);
+        let total = &bands.table2.total_time_s;
+        let cells = row(&t2, "", "Tot. time (TT)");
+        assert_eq!(cells[lo2].parse::<f64>().ok(), total.p05);
+        assert_eq!(cells[hi2].parse::<f64>().ok(), total.p95);
+        assert!(total.p05 < total.p95, "subject{n}: {total:?}");
     }
 }
 
