@@ -5,7 +5,7 @@
 //! Each press follows what the paper's Results and Discussion say of its films:
 //! - the film's timing of Table 2 (total time, share before GHJF; `handstand::paper`);
 //! - straight arms and flexed hips, from an L-support (IP) through a pike (GHJF) to the
-//!   handstand (FP), the postures MODEL.md §1 describes (Table 1's values were lost);
+//!   handstand (FP), the postures docs/MODEL.md §1 describes (Table 1's values were lost);
 //! - the trunk's angular speed rising progressively to its largest before GHJF and
 //!   decreasing gradually thereafter; the legs' fairly constant in the first part of the
 //!   movement, peaking in its last third or fourth, and back to zero at FP (Figure 3);

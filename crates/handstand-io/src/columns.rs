@@ -42,12 +42,12 @@ fn balance_deg(a: &Analysis, k: usize) -> f64 {
 }
 
 const JOINT: &str = "Joint centre, filtered (Winter's zero-lag Butterworth, `handstand::filter`) and mirrored if the trial faced -x; origin at the wrist.";
-const THETA: &str = "Unwrapped atan2 of the link from its chain-proximal to its distal joint, counterclockwise from the right horizontal (MODEL.md §2, `handstand::kinematics`).";
+const THETA: &str = "Unwrapped atan2 of the link from its chain-proximal to its distal joint, counterclockwise from the right horizontal (docs/MODEL.md §2, `handstand::kinematics`).";
 const OMEGA: &str = "Central difference of theta over time (`handstand::differentiation`).";
 const ALPHA: &str = "Second central difference of theta over time (`handstand::differentiation`).";
-const CM: &str = "Whole-body CM relative to the wrist, c = sum m_i c_i / M over the three links (MODEL.md §5, `handstand::center_of_mass`).";
-const FORCE: &str = "Newton-Euler from the legs inward, F_i = m_i (a_i - g) + F_{i+1} (the paper's Appendix, MODEL.md §4, `handstand::inverse_dynamics`).";
-const TORQUE: &str = "Newton-Euler from the legs inward, T_i = I_i alpha_i + T_{i+1} + (c_i - P_i) x F_i + (D_i - c_i) x F_{i+1} (the paper's Appendix, MODEL.md §4, `handstand::inverse_dynamics`).";
+const CM: &str = "Whole-body CM relative to the wrist, c = sum m_i c_i / M over the three links (docs/MODEL.md §5, `handstand::center_of_mass`).";
+const FORCE: &str = "Newton-Euler from the legs inward, F_i = m_i (a_i - g) + F_{i+1} (the paper's Appendix, docs/MODEL.md §4, `handstand::inverse_dynamics`).";
+const TORQUE: &str = "Newton-Euler from the legs inward, T_i = I_i alpha_i + T_{i+1} + (c_i - P_i) x F_i + (D_i - c_i) x F_{i+1} (the paper's Appendix, docs/MODEL.md §4, `handstand::inverse_dynamics`).";
 
 /// The columns of `timeseries.csv`, in order.
 pub const COLUMNS: [Column; 37] = [
@@ -139,14 +139,14 @@ pub const COLUMNS: [Column; 37] = [
         name: "shoulder_angle_deg",
         unit: "deg",
         meaning: "Shoulder joint angle S (0 arms along the trunk, 180 overhead)",
-        computed: "S = theta1 + 180 - theta2, continuous (MODEL.md §2, `handstand::kinematics`).",
+        computed: "S = theta1 + 180 - theta2, continuous (docs/MODEL.md §2, `handstand::kinematics`).",
         value: |a, k| num(a.frames[k].shoulder_angle_rad.to_degrees()),
     },
     Column {
         name: "hip_angle_deg",
         unit: "deg",
         meaning: "Hip joint angle H (180 straight, small when piked)",
-        computed: "H = theta2 + 180 - theta3, continuous (MODEL.md §2, `handstand::kinematics`).",
+        computed: "H = theta2 + 180 - theta3, continuous (docs/MODEL.md §2, `handstand::kinematics`).",
         value: |a, k| num(a.frames[k].hip_angle_rad.to_degrees()),
     },
     Column {
@@ -209,7 +209,7 @@ pub const COLUMNS: [Column; 37] = [
         name: "cm_angle_deg",
         unit: "deg",
         meaning: "CM position: the angle of the wrist-to-CM vector (90 straight above the wrist), as in Table 1",
-        computed: "atan2 of the CM relative to the wrist, counterclockwise from the right horizontal (MODEL.md §2).",
+        computed: "atan2 of the CM relative to the wrist, counterclockwise from the right horizontal (docs/MODEL.md §2).",
         value: |a, k| num(a.frames[k].cm_angle_rad.to_degrees()),
     },
     Column {
@@ -279,14 +279,14 @@ pub const COLUMNS: [Column; 37] = [
         name: "T_shoulder_pct_planche",
         unit: "%",
         meaning: "Shoulder torque as a share of the planche's (+100: a planche's effort)",
-        computed: "100 T_shoulder / T_planche, T_planche = -g (m2 r2 + m3 (l2 + r3)) (MODEL.md §5, `handstand::balance`).",
+        computed: "100 T_shoulder / T_planche, T_planche = -g (m2 r2 + m3 (l2 + r3)) (docs/MODEL.md §5, `handstand::balance`).",
         value: |a, k| num(a.frames[k].shoulder_pct_planche),
     },
     Column {
         name: "balance_theta1_deg",
         unit: "deg",
         meaning: "The arms angle that would put the CM straight above the wrist, S and H as they are; empty when the CM is on the wrist",
-        computed: "Closed form: the body turned rigidly about the wrist until the wrist-to-CM vector points up (MODEL.md §5, `handstand::balance`).",
+        computed: "Closed form: the body turned rigidly about the wrist until the wrist-to-CM vector points up (docs/MODEL.md §5, `handstand::balance`).",
         value: |a, k| num(balance_deg(a, k)),
     },
     Column {
@@ -307,7 +307,7 @@ pub const COLUMNS: [Column; 37] = [
         name: "T_wrist_pct_body_weight_m",
         unit: "m",
         meaning: "Wrist torque per body weight: the horizontal offset of the CM from the wrist that gravity alone would need for this torque",
-        computed: "T_wrist / (M g), M the body mass, g = 9.81 m/s² (at rest it equals cm_x_m, MODEL.md §4).",
+        computed: "T_wrist / (M g), M the body mass, g = 9.81 m/s² (at rest it equals cm_x_m, docs/MODEL.md §4).",
         value: |a, k| num(a.frames[k].loads[0].torque_nm / (a.model.total_mass_kg() * handstand::vec2::G_M_S2)),
     },
 ];

@@ -96,7 +96,7 @@ impl AngleRange {
 }
 
 /// `shoulder_deg`, the shoulder angle S (0 with the arms along the trunk, 180 overhead;
-/// MODEL.md §2): -60° to 200°. Shoulder flexion reaches 180° and a gymnast's shoulders go
+/// docs/MODEL.md §2): -60° to 200°. Shoulder flexion reaches 180° and a gymnast's shoulders go
 /// about 20° further (the paper's angle plots span 0-200°); extension, the arms behind the
 /// trunk, reaches about 60° (AAOS, *Joint Motion: Method of Measuring and Recording*, 1965).
 pub const SHOULDER_RANGE: AngleRange = AngleRange {
@@ -117,7 +117,7 @@ pub const HIP_RANGE: AngleRange = AngleRange {
 };
 
 /// `wrist_deg` (with `wrist = "given"`) is theta1, the angle of the arms from the right
-/// horizontal at the wrist (MODEL.md §2), not a wrist joint angle: strictly between 0° and
+/// horizontal at the wrist (docs/MODEL.md §2), not a wrist joint angle: strictly between 0° and
 /// 180°, the arms rising from the hands to shoulders above them. A balanced press is solved
 /// in the same range.
 pub const WRIST_RANGE: AngleRange = AngleRange {

@@ -1,4 +1,4 @@
-//! The paper's findings (MODEL.md §1), each checked against the presses of a study with the
+//! The paper's findings (docs/MODEL.md §1), each checked against the presses of a study with the
 //! numbers of this run, with the tolerance that counts as "reproduced" and where the
 //! agreement comes from: a finding about the kinematics of the presses is built into the
 //! SYNTHETIC examples (`handstand make-examples` designs them to follow it), so only the

@@ -572,7 +572,7 @@ fn check_subject_lengths(
     Ok(())
 }
 
-/// Analyses one press (MODEL.md §§2-7): filter, differentiate, inverse dynamics, CM,
+/// Analyses one press (docs/MODEL.md §§2-7): filter, differentiate, inverse dynamics, CM,
 /// balance, planche normalization, phases.
 pub fn analyze(
     trial: &Trial,

@@ -1,4 +1,4 @@
-//! Balance over the hands and the planche reference torque (MODEL.md §5).
+//! Balance over the hands and the planche reference torque (docs/MODEL.md §5).
 
 use crate::center_of_mass::center_of_mass;
 use crate::posture::{segment_angles_from_joints, Posture};

@@ -1,4 +1,4 @@
-//! Segment and whole-body centres of mass (the paper's equations 1-3; MODEL.md §5).
+//! Segment and whole-body centres of mass (the paper's equations 1-3; docs/MODEL.md §5).
 
 use crate::posture::Posture;
 use crate::segments::BodyModel;

@@ -1,4 +1,4 @@
-//! Numerical derivatives of sampled signals (MODEL.md §7).
+//! Numerical derivatives of sampled signals (docs/MODEL.md §7).
 //!
 //! Interior samples use the three-point central formulas for non-uniform spacing, which
 //! reduce to `(x[i+1] - x[i-1]) / 2h` and `(x[i+1] - 2 x[i] + x[i-1]) / h²` at a constant step.

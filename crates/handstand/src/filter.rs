@@ -1,4 +1,4 @@
-//! Zero-lag low-pass filtering of digitized coordinates (MODEL.md §7) and Winter's residual
+//! Zero-lag low-pass filtering of digitized coordinates (docs/MODEL.md §7) and Winter's residual
 //! analysis for choosing the cutoff.
 //!
 //! The filter is a second-order Butterworth low-pass (bilinear transform with pre-warping)

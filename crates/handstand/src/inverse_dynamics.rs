@@ -1,4 +1,4 @@
-//! Newton-Euler inverse dynamics of the three-link chain (the paper's Appendix; MODEL.md §4).
+//! Newton-Euler inverse dynamics of the three-link chain (the paper's Appendix; docs/MODEL.md §4).
 //!
 //! For link i with proximal joint P_i, distal joint D_i, CM c_i accelerating at a_i, and
 //! F_i, T_i the force and torque exerted on it at P_i by the body proximal to it (the bar for

@@ -2,7 +2,7 @@
 //!
 //! The biomechanical model of the press handstand of Prassas (1988): a planar chain of three
 //! rigid links (arms, trunk with head and neck, legs) pinned at the wrist, with conventions
-//! as fixed in the project's MODEL.md. The crate does no I/O: build a [`segments::Subject`],
+//! as fixed in the project's docs/MODEL.md. The crate does no I/O: build a [`segments::Subject`],
 //! give it a [`analysis::Trial`] of postures over time, and read the [`analysis::Analysis`].
 //!
 //! ```

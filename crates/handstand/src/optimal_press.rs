@@ -1,4 +1,4 @@
-//! The optimal press (MODEL.md §8, beyond the paper): the path of the shoulder and hip joint
+//! The optimal press (docs/MODEL.md §8, beyond the paper): the path of the shoulder and hip joint
 //! angles S(t), H(t) from rest in the initial position to rest in the handstand that needs
 //! least effort, or the smallest peak shoulder torque, with balance exact at every instant.
 //!

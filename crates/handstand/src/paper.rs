@@ -9,7 +9,7 @@
 //!
 //! Table 1 ("Selected Parameters of the Straight Arms/Flexed Hip Press": wrist, shoulder and
 //! hip joint angles and CM position at IP, GHJF and FP) is not here: the text extraction of
-//! the paper kept its row and column labels but lost every value (MODEL.md, first
+//! the paper kept its row and column labels but lost every value (docs/MODEL.md, first
 //! paragraph), so there is no number of it to type.
 
 /// One press's timing as Table 2 prints it.

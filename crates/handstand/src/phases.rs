@@ -1,4 +1,4 @@
-//! The phases of a press (MODEL.md §6, docs/PHASES.md): initial position (IP), greatest hip
+//! The phases of a press (docs/MODEL.md §6, docs/PHASES.md): initial position (IP), greatest hip
 //! joint flexion (GHJF) and final position (FP), and the paper's Table 2 timing.
 //!
 //! Criteria (the paper gives none):
@@ -145,7 +145,7 @@ pub const MIN_PEAK_SPEED_RAD_S: f64 = 0.05;
 pub const MIN_MOVING_S: f64 = 0.25;
 
 /// Smallest net change of the shoulder or hip angle over the movement that makes it a press,
-/// °. A press opens the shoulder by 100° or more, or the hip by about 90° (MODEL.md §1); sway
+/// °. A press opens the shoulder by 100° or more, or the hip by about 90° (docs/MODEL.md §1); sway
 /// in a hold and digitizing noise change them by a few degrees.
 pub const MIN_PRESS_CHANGE_DEG: f64 = 30.0;
 

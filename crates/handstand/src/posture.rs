@@ -1,4 +1,4 @@
-//! Postures: the four joint centres at one instant, and the angles MODEL.md §2 defines on them.
+//! Postures: the four joint centres at one instant, and the angles docs/MODEL.md §2 defines on them.
 
 use crate::vec2::Vec2;
 
@@ -70,7 +70,7 @@ impl Posture {
     }
 }
 
-/// Shoulder joint angle S = theta1 + pi - theta2 (MODEL.md §2): 0 with the arms along the
+/// Shoulder joint angle S = theta1 + pi - theta2 (docs/MODEL.md §2): 0 with the arms along the
 /// trunk, pi with the arms overhead in line with the trunk.
 pub fn shoulder_angle(theta1: f64, theta2: f64) -> f64 {
     theta1 + std::f64::consts::PI - theta2

@@ -1,5 +1,5 @@
 //! Segment parameters: the three links of the model, the anthropometric tables they come
-//! from, and their scaling to a subject (MODEL.md §3).
+//! from, and their scaling to a subject (docs/MODEL.md §3).
 //!
 //! Each link is described by its mass `m`, length `l`, the distance `r` of its centre of mass
 //! from the chain-proximal end (wrist for the arms, shoulder for the trunk, hip for the legs)
@@ -118,7 +118,7 @@ pub struct SegmentTable {
 }
 
 /// Dempster (1955) as tabulated by Winter (2009), Table 4.1, lumped into the three links of
-/// MODEL.md §3: 2 x total arm (hand included), trunk-head-neck, 2 x total leg (foot included);
+/// docs/MODEL.md §3: 2 x total arm (hand included), trunk-head-neck, 2 x total leg (foot included);
 /// docs/SEGMENTS.md gives the rows and their endpoints.
 pub fn dempster() -> SegmentTable {
     SegmentTable {
@@ -371,7 +371,7 @@ pub enum SegmentError {
     /// `what` names the parameter, e.g. `mass_kg` or `trunk.length_m`.
     NotPositive { what: String, value: f64 },
     /// The CM distance of `link` from its proximal joint does not lie strictly between the
-    /// link's ends: a rigid link's CM lies on the link (MODEL.md §3).
+    /// link's ends: a rigid link's CM lies on the link (docs/MODEL.md §3).
     ComOutsideLink {
         link: LinkId,
         com_m: f64,

@@ -1,9 +1,9 @@
-//! Strength (MODEL.md §8, beyond the paper): can this gymnast produce the torques a press
+//! Strength (docs/MODEL.md §8, beyond the paper): can this gymnast produce the torques a press
 //! demands? A joint can give only so much torque in each direction, depending on its angle
 //! and angular velocity; the utilisation is demand / capacity, and a press is within
 //! capacity while every utilisation stays at or below 1.
 //!
-//! **Directions and signs** (MODEL.md §2, §4: torques on the distal link, counterclockwise
+//! **Directions and signs** (docs/MODEL.md §2, §4: torques on the distal link, counterclockwise
 //! positive, the gymnast facing +x). Shoulder flexion raises S (the planche's direction,
 //! clockwise on the trunk, T_shoulder < 0, a positive % of planche): its demand is
 //! -T_shoulder, and it shortens (is concentric) while S' > 0. Shoulder extension: demand

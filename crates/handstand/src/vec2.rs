@@ -101,7 +101,7 @@ impl Div<f64> for Vec2 {
     }
 }
 
-/// Gravitational acceleration, m/s², as MODEL.md §2 fixes it.
+/// Gravitational acceleration, m/s², as docs/MODEL.md §2 fixes it.
 pub const G_M_S2: f64 = 9.81;
 
 /// The gravity vector (0, -g).

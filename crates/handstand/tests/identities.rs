@@ -1,5 +1,5 @@
 //! Physical identities that the Newton-Euler solution must satisfy for every posture and
-//! motion (MODEL.md §4), checked on random inputs. Kinematics come from `chain_motion`
+//! motion (docs/MODEL.md §4), checked on random inputs. Kinematics come from `chain_motion`
 //! (exact, no differentiation), so the identities hold to rounding: tolerances are 1e-9
 //! relative to the loads' scale (hundreds of N, N m), far above f64 rounding (1e-13) and far
 //! below any modelling term.

@@ -59,7 +59,7 @@ fn cases() -> Vec<Case> {
 
 #[test]
 fn the_body_is_the_baselines() {
-    // Dempster's fractions via Winter (MODEL.md §3), the project's default table: the
+    // Dempster's fractions via Winter (docs/MODEL.md §3), the project's default table: the
     // planche torque -g (m2 r2 + m3 (l2 + r3)) agrees to the digits stored.
     for c in cases() {
         let ours = planche_torque_nm(&c.model);

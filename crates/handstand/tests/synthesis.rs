@@ -16,7 +16,7 @@ fn subject() -> Subject {
 }
 
 /// An L-support to handstand press like subject 1's (6 s, 37 % before GHJF), with the
-/// postures MODEL.md §1 describes: at GHJF the hips are above the shoulders (S 140°) and the
+/// postures docs/MODEL.md §1 describes: at GHJF the hips are above the shoulders (S 140°) and the
 /// legs folded (H 35°).
 fn plan() -> PressPlan {
     let d = f64::to_radians;
@@ -172,7 +172,7 @@ fn mirrored_data_is_detected_and_gives_the_same_torques() {
 
 #[test]
 fn the_press_shows_the_papers_torque_shape() {
-    // Parabolic: rises, peaks before GHJF, falls to about zero at FP (MODEL.md §1).
+    // Parabolic: rises, peaks before GHJF, falls to about zero at FP (docs/MODEL.md §1).
     let a = simulate(&subject(), LENGTHS, &plan()).unwrap();
     let peak = a.shoulder_peak();
     assert!(
