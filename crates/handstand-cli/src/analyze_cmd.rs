@@ -14,7 +14,7 @@ use handstand::uncertainty::{
     assess, NoiseModel, Uncertainty, UncertaintyOptions, DEFAULT_CUTOFF_SD_HZ,
 };
 use handstand_io::output::{write_timeseries_with_bands, TrialRow};
-use handstand_io::read::LoadedTrial;
+use handstand_io::read::{count_filled_gaps, LoadedTrial};
 use handstand_io::subject_toml::{read_subject, LoadedSubject};
 use handstand_io::summary::{summary, uncertainty_summary, Summary, SummaryContext};
 use std::fs::File;
@@ -63,6 +63,12 @@ pub struct AnalyzeArgs {
 
     #[command(flatten)]
     pub uncertainty: UncertaintyArgs,
+
+    /// With several trials, stop at the first that fails and write nothing (by default every
+    /// good trial is analysed and written, each bad one is a row of trials.csv with its error,
+    /// and the exit code is 1 if any failed).
+    #[arg(long)]
+    pub fail_fast: bool,
 
     /// Print nothing on success.
     #[arg(long, short)]
@@ -282,14 +288,14 @@ pub fn context(
             )
         })
         .collect();
-    let input_warnings = if filled_gaps.is_empty() {
-        vec![]
-    } else {
-        vec![format!(
-            "{} gap(s) of missing samples were filled (see filled_gaps)",
-            filled_gaps.len()
-        )]
-    };
+    let gaps = count_filled_gaps(&loaded.filled);
+    let mut input_warnings = subject.warnings.clone();
+    if gaps.gaps > 0 {
+        input_warnings.push(format!(
+            "{} gap(s) of missing samples, {} frame(s) in all, were filled by interpolation (see filled_gaps, one entry per coordinate)",
+            gaps.gaps, gaps.frames
+        ));
+    }
     SummaryContext {
         input: path.display().to_string(),
         subject_name: subject.name.clone(),
@@ -522,13 +528,40 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
         ProgressStyle::with_template("{bar:40} {pos}/{len} trials {elapsed}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let results: Vec<Result<Summary, Failure>> = trials
-        .par_iter()
-        .zip(names.par_iter())
-        .progress_with(bar.clone())
-        .map(|(t, n)| analyze_one(t, args, &staged.dir().join(n), true).map(|(_, s)| s))
-        .collect();
-    bar.finish_and_clear();
+    let analyse = |(t, n): (&PathBuf, &String)| {
+        analyze_one(t, args, &staged.dir().join(n), true).map(|(_, s)| s)
+    };
+    let jobs = trials.par_iter().zip(names.par_iter());
+    let results: Vec<Result<Summary, Failure>> = if args.fail_fast {
+        // Rayon stops handing out trials at the first error; the staging folder is dropped.
+        let all = jobs
+            .progress_with(bar.clone())
+            .map(analyse)
+            .collect::<Result<Vec<Summary>, Failure>>();
+        bar.finish_and_clear();
+        all.map_err(|f| {
+            Failure(format!(
+                "{f}\n(--fail-fast: stopped at this trial; {} was left as it was)",
+                args.out.display()
+            ))
+        })?
+        .into_iter()
+        .map(Ok)
+        .collect()
+    } else {
+        let all = jobs.progress_with(bar.clone()).map(analyse).collect();
+        bar.finish_and_clear();
+        all
+    };
+    for (name, r) in names.iter().zip(&results) {
+        if r.is_err() {
+            // What a failed trial wrote before it failed is not an output.
+            let dir = staged.dir().join(name);
+            if dir.exists() {
+                std::fs::remove_dir_all(&dir).map_err(|e| io_failure(&dir, "remove", e))?;
+            }
+        }
+    }
     let table = handstand_io::output::trials_table(
         &trials
             .iter()
@@ -543,19 +576,20 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Failure> {
     );
     let staged_table = staged.dir().join("trials.csv");
     std::fs::write(&staged_table, table).map_err(|e| io_failure(&staged_table, "write", e))?;
+    staged.commit()?;
     let failed: Vec<&Failure> = results.iter().filter_map(|r| r.as_ref().err()).collect();
     for f in &failed {
         eprintln!("error: {f}");
     }
     if !failed.is_empty() {
         return Err(Failure(format!(
-            "{} of {} trials failed (see above); {} was left as it was",
+            "{} of {} trials failed (see above, and their rows of {}); the other {} were analysed and written",
             failed.len(),
             trials.len(),
-            args.out.display()
+            args.out.join("trials.csv").display(),
+            trials.len() - failed.len(),
         )));
     }
-    staged.commit()?;
     if !args.quiet {
         println!(
             "analysed {} trials; wrote {} and one folder per trial",

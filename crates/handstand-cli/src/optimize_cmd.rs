@@ -10,6 +10,7 @@ use handstand::analysis::Analysis;
 use handstand::optimal_press::{
     optimize, GhjfShare, Objective, OptimalPress, PressProblem, SolverOptions, Transcription,
 };
+use handstand::plausibility::{press_time_plausible, PLAUSIBLE_PRESS_TIME_S};
 use handstand::segments::BodyModel;
 use handstand_io::subject_toml::read_subject;
 use handstand_io::summary::{
@@ -257,15 +258,23 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
         Some(c) => format!("optimal press like {}", c.input),
         None => "optimal press".to_string(),
     };
+    let mut input_warnings = subject.warnings.clone();
+    let time_source = if args.time.is_some() {
+        "--time"
+    } else {
+        "the film's time from IP to FP,"
+    };
+    input_warnings.extend(press_time_warning(pb.time_s, time_source));
     let ctx = SummaryContext {
         input,
         subject_name: subject.name.clone(),
         synthetic: true,
+        input_warnings,
         ..Default::default()
     };
     let staged = crate::staging::stage(&args.out)?;
     let dir = staged.dir();
-    write_press(
+    let summary = write_press(
         dir,
         &pb,
         &press,
@@ -276,9 +285,20 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
     )?;
     staged.commit()?;
     if !args.quiet {
-        print_report(args, &pb, &press, &analysis, solve_s);
+        print_report(args, &pb, &press, &analysis, &summary, solve_s);
     }
     Ok(())
+}
+
+/// The warning for a press time outside `PLAUSIBLE_PRESS_TIME_S`, `source` saying where the
+/// time came from (`--time`, a plan, a film).
+pub fn press_time_warning(time_s: f64, source: &str) -> Option<String> {
+    let (lo, hi) = PLAUSIBLE_PRESS_TIME_S;
+    (!press_time_plausible(time_s)).then(|| {
+        format!(
+            "{source} {time_s} s is outside the {lo}-{hi} s a press takes (the paper's films: 3.7-6.0 s); the torques are those of a movement no gymnast makes as a press"
+        )
+    })
 }
 
 /// Writes what `optimize` writes for a press into `dir`: `analyze`'s outputs plus the
@@ -326,6 +346,7 @@ fn print_report(
     pb: &PressProblem,
     press: &OptimalPress,
     a: &Analysis,
+    summary: &Summary,
     solve_s: f64,
 ) {
     let l = pb.model.links.map(|l| l.length_m);
@@ -366,6 +387,9 @@ fn print_report(
         r.spread,
         solve_s
     );
+    for w in &summary.warnings {
+        println!("  warning: {w}");
+    }
     println!(
         "  wrote {}/timeseries.csv and {}/summary.json",
         args.out.display(),

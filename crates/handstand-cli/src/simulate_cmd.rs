@@ -315,6 +315,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
         _ => Failure(format!("{}: {e}", source.display())),
     };
     check_reductions(&plan, &key_names, &args.hip_reduction, &source)?;
+    if !args.quiet {
+        let plan_time = format!("{}: the plan's time from IP to FP,", source.display());
+        let time_warning = crate::optimize_cmd::press_time_warning(plan.total_time_s(), &plan_time);
+        for w in subject.warnings.iter().chain(&time_warning) {
+            eprintln!("warning: {w}");
+        }
+    }
     let sim = simulate(&subject.subject, lengths, &plan).map_err(sim_err)?;
     let variants = hip_variants(&subject.subject, lengths, &plan, &sim, &args.hip_reduction)
         .map_err(sim_err)?;

@@ -190,11 +190,45 @@ fn short_gaps_are_filled_and_reported() {
         s(&dir),
         "-q",
     ]);
-    let gaps = summary(&dir.join("summary.json")).filled_gaps;
+    let got = summary(&dir.join("summary.json"));
+    let gaps = got.filled_gaps;
     assert_eq!(gaps.len(), 2, "{gaps:?}");
     assert!(
         gaps[0].starts_with("shoulder_x: 3 frame(s)") && gaps[0].contains("line 41"),
         "{gaps:?}"
+    );
+    assert!(
+        got.warnings.contains(&"2 gap(s) of missing samples, 4 frame(s) in all, were filled by interpolation (see filled_gaps, one entry per coordinate)".to_string()),
+        "{:?}",
+        got.warnings
+    );
+}
+
+#[test]
+fn frames_missing_every_coordinate_are_counted_once() {
+    let dir = scratch("analyze_whole_rows");
+    // Four rows keep their time and lose all eight coordinates: one gap of four frames.
+    let gappy = edited_trial(&dir, |i, l| {
+        if (80..84).contains(&i) {
+            let time = l.split(',').next().unwrap();
+            return Some(format!("{time},,,,,,,,"));
+        }
+        Some(l.to_string())
+    });
+    let out = dir.join("out");
+    let stdout = ok(&[
+        "analyze",
+        s(&gappy),
+        "-s",
+        s(&example("subject1.toml")),
+        "-o",
+        s(&out),
+    ]);
+    let got = summary(&out.join("summary.json"));
+    assert_eq!(got.filled_gaps.len(), 8, "{:?}", got.filled_gaps);
+    assert!(
+        stdout.contains("warning: 1 gap(s) of missing samples, 4 frame(s) in all"),
+        "{stdout}"
     );
 }
 

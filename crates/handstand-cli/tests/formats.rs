@@ -4,12 +4,15 @@
 //! the same analysis as the CSV.
 
 mod common;
+#[path = "../../../tests/support/shared_data.rs"]
+mod shared_data;
 use common::*;
 use handstand_io::summary::Summary;
 use std::path::{Path, PathBuf};
 
-fn giant() -> PathBuf {
-    repo().join("../shared/data/c3d/sample_16/giant.c3d")
+/// The c3d.org giant swing, None (said on the terminal) without shared/ beside the clone.
+fn giant() -> Option<PathBuf> {
+    shared_data::shared_data("c3d/sample_16/giant.c3d")
 }
 
 /// The example press: time and the four joints, metres.
@@ -227,10 +230,31 @@ fn mediapipe_csv_normalized() {
 
 #[test]
 fn kinovea_export_with_decimal_commas() {
+    let got = kinovea_summary(NAMES, "fmt_kinovea");
+    agrees(&got, 0.01);
+}
+
+#[test]
+fn kinovea_export_with_unsided_names_is_the_one_side_there_is() {
+    let got = kinovea_summary(["Wrist", "Shoulder", "Hip", "Ankle"], "fmt_kinovea_unsided");
+    agrees(&got, 0.01);
+    assert!(
+        got.input_notes.contains(
+            &"shoulder: marker 'Shoulder' names no side; taken as the one side there is"
+                .to_string()
+        ),
+        "{:?}",
+        got.input_notes
+    );
+}
+
+/// subject2's press written as Kinovea writes it (centimetres, milliseconds, decimal commas,
+/// `;`), its markers named `names`, and analysed.
+fn kinovea_summary(names: [&str; 4], name: &str) -> Summary {
     let (t, p) = press();
-    let dir = scratch("fmt_kinovea");
+    let dir = scratch(name);
     let mut text = String::from("\"Time (ms)\"");
-    for n in NAMES {
+    for n in names {
         text.push_str(&format!(";\"{n}/0/X\";\"{n}/0/Y\""));
     }
     for (tk, j) in t.iter().zip(&p) {
@@ -248,10 +272,7 @@ fn kinovea_export_with_decimal_commas() {
     }
     let f = dir.join("kinovea.csv");
     std::fs::write(&f, text).unwrap();
-    agrees(
-        &summary_of(&[s(&f), "--units", "cm"], "fmt_kinovea_out"),
-        0.01,
-    );
+    summary_of(&[s(&f), "--units", "cm"], &format!("{name}_out"))
 }
 
 #[test]
@@ -263,22 +284,25 @@ fn unknown_marker_names_and_broken_files() {
         args.extend_from_slice(extra);
         fails(&args)
     };
-    let t = fails_on(
-        &giant(),
-        &["--trust-invalid", "--units", "m", "--markers", "wrist=Nope"],
-    );
-    assert!(
-        t.contains("no marker matches 'Nope' for the wrist") && t.contains("Schulter li"),
-        "{t}"
-    );
-    let bytes = std::fs::read(giant()).unwrap();
-    let cut = dir.join("cut.c3d");
-    std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
-    let t = fails_on(&cut, &[]);
-    assert!(
-        t.contains("cut.c3d: byte offset") && t.contains("truncated"),
-        "{t}"
-    );
+    // The real file's faults need shared/; the written ones below run everywhere.
+    if let Some(giant) = giant() {
+        let t = fails_on(
+            &giant,
+            &["--trust-invalid", "--units", "m", "--markers", "wrist=Nope"],
+        );
+        assert!(
+            t.contains("no marker matches 'Nope' for the wrist") && t.contains("Schulter li"),
+            "{t}"
+        );
+        let bytes = std::fs::read(&giant).unwrap();
+        let cut = dir.join("cut.c3d");
+        std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+        let t = fails_on(&cut, &[]);
+        assert!(
+            t.contains("cut.c3d: byte offset") && t.contains("truncated"),
+            "{t}"
+        );
+    }
     let bad = dir.join("bad.trc");
     std::fs::write(&bad, "PathFileType\t4\nDataRate\tUnits\n30\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\tx\n").unwrap();
     let t = fails_on(&bad, &[]);
@@ -325,6 +349,9 @@ fn bar_force(out: &Path) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 
 #[test]
 fn real_giant_swing_end_to_end() {
+    let Some(giant) = giant() else {
+        return;
+    };
     let out = scratch("giant_swing");
     let subj = out.join("gymnast.toml");
     std::fs::write(
@@ -335,7 +362,7 @@ fn real_giant_swing_end_to_end() {
     // Without --trust-invalid the SIMI file has no valid point; without --units no unit.
     let t = fails(&[
         "analyze",
-        s(&giant()),
+        s(&giant),
         "-s",
         s(&subj),
         "-o",
@@ -346,7 +373,7 @@ fn real_giant_swing_end_to_end() {
     assert!(t.contains("--trust-invalid"), "{t}");
     ok(&[
         "analyze",
-        s(&giant()),
+        s(&giant),
         "-s",
         s(&subj),
         "-o",
@@ -449,4 +476,30 @@ fn opensim_outputs_are_written() {
     // timeseries.csv carries 6 decimals (1 µm), the TRC full precision.
     let x: f64 = rows[10][3].parse().unwrap();
     assert!((back.points[1][10][0] - x).abs() <= 0.5e-6 + 1e-12);
+    // And `analyze` takes it back without --markers: its unsided names are the one side.
+    let again = scratch("opensim_files_again");
+    let (trc_file, subject) = (out.join("markers.trc"), example("subject1.toml"));
+    let args = [
+        "analyze",
+        s(&trc_file),
+        "--subject",
+        s(&subject),
+        "--cutoff",
+        "none",
+        "--out",
+        s(&again),
+        "-q",
+    ];
+    ok(&args);
+    let (first, second) = (
+        summary(&out.join("summary.json")),
+        summary(&again.join("summary.json")),
+    );
+    assert_eq!(first.phases, second.phases);
+    assert!(
+        (first.peak_shoulder_pct_planche - second.peak_shoulder_pct_planche).abs() < 0.01,
+        "{} vs {}",
+        first.peak_shoulder_pct_planche,
+        second.peak_shoulder_pct_planche
+    );
 }

@@ -434,3 +434,36 @@ fn impossible_cases_say_why_and_exit_1() {
     ]);
     assert!(text(&o).1.contains("strictly between 0 and 1 (got 1.2)"));
 }
+
+#[test]
+fn a_press_in_half_a_second_is_solved_and_warned_about() {
+    let dir = scratch("optimize_half_second");
+    let out = dir.join("out");
+    let stdout = ok(&[
+        "optimize",
+        "--subject",
+        s(&body(&dir)),
+        "--time",
+        "0.5",
+        "--ip-shoulder",
+        "10",
+        "--ip-hip",
+        "90",
+        "--hip-min",
+        "35",
+        "--ghjf-share",
+        "0.35",
+        "--out",
+        s(&out),
+    ]);
+    let want = "--time 0.5 s is outside the 2-12 s a press takes (the paper's films: 3.7-6.0 s); the torques are those of a movement no gymnast makes as a press";
+    assert!(stdout.contains(&format!("warning: {want}")), "{stdout}");
+    let got = summary(&out.join("summary.json"));
+    assert!(got.warnings.iter().any(|w| w == want), "{:?}", got.warnings);
+    // The movement is what was asked: far beyond a planche's effort.
+    assert!(
+        got.peak_shoulder_pct_planche.abs() > 150.0,
+        "{}",
+        got.peak_shoulder_pct_planche
+    );
+}

@@ -254,3 +254,38 @@ fn hip_reductions_that_leave_no_valid_ghjf_are_refused() {
         "{help}"
     );
 }
+
+#[test]
+fn a_body_mass_in_pounds_is_a_warning_naming_the_key() {
+    let dir = scratch("subject_pounds");
+    let subject = file(
+        &dir,
+        "subject.toml",
+        "name = \"Subject 1\"\nmass_kg = 158\n",
+    );
+    let out = dir.join("out");
+    let stdout = ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "--subject",
+        s(&subject),
+        "--out",
+        s(&out),
+    ]);
+    let want = format!(
+        "{}: key 'mass_kg': 158 kg is outside 20-150 kg, the body masses of people who press to a handstand; the torques scale with it. If it is in pounds, give mass_kg = 71.7.",
+        subject.display()
+    );
+    assert!(stdout.contains(&format!("warning: {want}")), "{stdout}");
+    assert!(summary(&out.join("summary.json")).warnings.contains(&want));
+    // A plausible mass says nothing of the kind.
+    let quiet = ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "--subject",
+        s(&example("subject1.toml")),
+        "--out",
+        s(&out),
+    ]);
+    assert!(!quiet.contains("mass_kg"), "{quiet}");
+}

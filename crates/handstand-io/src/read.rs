@@ -78,6 +78,35 @@ pub struct FilledRun {
     pub first_location: Location,
 }
 
+/// The filled runs of a trial counted as a person counts them: by frames, whatever number of
+/// coordinates each frame was missing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FilledGaps {
+    /// Runs of consecutive frames in which at least one coordinate was filled.
+    pub gaps: usize,
+    /// Frames in which at least one coordinate was filled.
+    pub frames: usize,
+}
+
+/// `filled` counted by frames: a frame missing all eight coordinates is one missing frame,
+/// not eight, and neighbouring frames are one gap.
+pub fn count_filled_gaps(filled: &[FilledRun]) -> FilledGaps {
+    let mut frames: Vec<usize> = filled
+        .iter()
+        .flat_map(|r| r.first_frame..r.first_frame + r.frames)
+        .collect();
+    frames.sort_unstable();
+    frames.dedup();
+    FilledGaps {
+        gaps: frames
+            .iter()
+            .enumerate()
+            .filter(|&(i, &f)| i == 0 || frames[i - 1] + 1 != f)
+            .count(),
+        frames: frames.len(),
+    }
+}
+
 /// A trial as read, with what was done to it on the way in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedTrial {
@@ -668,6 +697,27 @@ fn gap_error(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn filled_runs_are_counted_as_gaps_of_frames() {
+        let run = |coordinate, first_frame, frames| FilledRun {
+            coordinate,
+            first_frame,
+            frames,
+            first_location: Location::Frame(first_frame),
+        };
+        // Frames 3-4 missing in every coordinate, frame 5 in one, frame 9 in two: frames 3-5
+        // are one gap, frame 9 another.
+        let mut filled: Vec<FilledRun> = COORDINATE_NAMES.iter().map(|c| run(c, 3, 2)).collect();
+        filled.push(run("hip_x", 5, 1));
+        filled.push(run("ankle_x", 9, 1));
+        filled.push(run("ankle_y", 9, 1));
+        assert_eq!(
+            count_filled_gaps(&filled),
+            FilledGaps { gaps: 2, frames: 4 }
+        );
+        assert_eq!(count_filled_gaps(&[]), FilledGaps { gaps: 0, frames: 0 });
+    }
 
     /// A still body of plausible size, one marker per joint, at `time_s`.
     fn still(time_s: Vec<f64>) -> MarkerSet {

@@ -12,6 +12,7 @@
 //! ```
 
 use crate::error::InputError;
+use handstand::plausibility::{body_mass_plausible, KG_PER_POUND, PLAUSIBLE_BODY_MASS_KG};
 use handstand::segments::{table_by_name, LinkOverrides, Subject, TABLE_NAMES};
 use serde::Deserialize;
 use std::path::Path;
@@ -62,6 +63,31 @@ pub struct LoadedSubject {
     pub file: std::path::PathBuf,
     pub name: Option<String>,
     pub subject: Subject,
+    /// What looks wrong but may be right (a body mass outside the plausible range), each
+    /// naming the file and the key.
+    pub warnings: Vec<String>,
+}
+
+/// The warning for a body mass outside `PLAUSIBLE_BODY_MASS_KG`, naming the key and, where
+/// the number read as pounds or grams would be plausible, that unit.
+fn body_mass_warning(file: &Path, mass_kg: f64) -> Option<String> {
+    if body_mass_plausible(mass_kg) {
+        return None;
+    }
+    let (lo, hi) = PLAUSIBLE_BODY_MASS_KG;
+    let as_pounds = mass_kg * KG_PER_POUND;
+    let as_grams = mass_kg / 1000.0;
+    let unit = if body_mass_plausible(as_pounds) {
+        format!(" If it is in pounds, give mass_kg = {as_pounds:.1}.")
+    } else if body_mass_plausible(as_grams) {
+        format!(" If it is in grams, give mass_kg = {as_grams:.1}.")
+    } else {
+        String::new()
+    };
+    Some(format!(
+        "{}: key 'mass_kg': {mass_kg} kg is outside {lo}-{hi} kg, the body masses of people who press to a handstand; the torques scale with it.{unit}",
+        file.display()
+    ))
 }
 
 /// Parses a subject from the text of `file` (named in errors), and checks it
@@ -97,6 +123,9 @@ pub fn parse_subject(file: &Path, text: &str) -> Result<LoadedSubject, InputErro
     Ok(LoadedSubject {
         file: file.to_path_buf(),
         name: parsed.name,
+        warnings: body_mass_warning(file, subject.mass_kg)
+            .into_iter()
+            .collect(),
         subject,
     })
 }
@@ -113,6 +142,25 @@ mod tests {
 
     fn parse(t: &str) -> Result<LoadedSubject, InputError> {
         parse_subject(Path::new("s.toml"), t)
+    }
+
+    #[test]
+    fn an_implausible_body_mass_is_a_warning_naming_the_key_and_the_likely_unit() {
+        assert!(parse("mass_kg = 68").unwrap().warnings.is_empty());
+        assert_eq!(
+            parse("mass_kg = 158").unwrap().warnings,
+            ["s.toml: key 'mass_kg': 158 kg is outside 20-150 kg, the body masses of people who press to a handstand; the torques scale with it. If it is in pounds, give mass_kg = 71.7."]
+        );
+        let grams = parse("mass_kg = 65000").unwrap().warnings;
+        assert!(
+            grams[0].ends_with("If it is in grams, give mass_kg = 65.0."),
+            "{grams:?}"
+        );
+        let small = parse("mass_kg = 12").unwrap().warnings;
+        assert!(
+            small[0].ends_with("the torques scale with it."),
+            "{small:?}"
+        );
     }
 
     #[test]

@@ -2,31 +2,27 @@
 //! copied): every file reads, and the six byte-order and number-format variants of one
 //! recording give the same coordinates.
 
+#[path = "../../../tests/support/shared_data.rs"]
+mod shared_data;
+
 use handstand_io::formats::c3d::{parse, to_markers, C3d, Processor};
-use std::path::PathBuf;
+use shared_data::shared_data;
 
-fn data(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/c3d")
-        .join(rel)
-}
-
-fn read(rel: &str) -> C3d {
-    let p = data(rel);
-    let bytes = std::fs::read(&p).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (the shared reference data must sit beside the repository)",
-            p.display()
-        )
-    });
-    parse(std::path::Path::new("t.c3d"), &bytes).unwrap_or_else(|e| panic!("{rel}: {e}"))
+/// A sample file, parsed; None (said on the terminal) without shared/ beside the clone.
+fn read(rel: &str) -> Option<C3d> {
+    let p = shared_data(&format!("c3d/{rel}"))?;
+    let bytes = std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    Some(parse(std::path::Path::new("t.c3d"), &bytes).unwrap_or_else(|e| panic!("{rel}: {e}")))
 }
 
 #[test]
 fn every_sample_file_reads() {
     for dir in ["sample_01", "sample_02", "sample_16"] {
+        let Some(folder) = shared_data(&format!("c3d/{dir}")) else {
+            return;
+        };
         let mut n = 0;
-        for entry in std::fs::read_dir(data(dir)).unwrap() {
+        for entry in std::fs::read_dir(folder).unwrap() {
             let path = entry.unwrap().path();
             if path
                 .extension()
@@ -74,7 +70,9 @@ fn compare(a: &C3d, b: &C3d) -> (f64, bool) {
 }
 
 fn variants_agree(files: [&str; 6]) {
-    let all: Vec<C3d> = files.iter().map(|f| read(f)).collect();
+    let Some(all) = files.iter().map(|f| read(f)).collect::<Option<Vec<C3d>>>() else {
+        return;
+    };
     let processors: Vec<Processor> = all.iter().map(|c| c.processor).collect();
     assert!(
         processors.contains(&Processor::Intel)
@@ -159,7 +157,9 @@ fn sample_02_variants_are_identical() {
 
 #[test]
 fn simi_giant_swing_quirks_are_reported() {
-    let c = read("sample_16/giant.c3d");
+    let Some(c) = read("sample_16/giant.c3d") else {
+        return;
+    };
     assert_eq!(
         (
             c.coords.len(),
@@ -190,7 +190,10 @@ fn simi_giant_swing_quirks_are_reported() {
 
 #[test]
 fn truncated_and_corrupted_files_are_errors() {
-    let bytes = std::fs::read(data("sample_01/Eb015pi.c3d")).unwrap();
+    let Some(path) = shared_data("c3d/sample_01/Eb015pi.c3d") else {
+        return;
+    };
+    let bytes = std::fs::read(path).unwrap();
     // The point data end before the file's last block of padding.
     for cut in [10, 511, 600, 2000, bytes.len() / 2, 3 * bytes.len() / 4] {
         match parse(std::path::Path::new("t.c3d"), &bytes[..cut]) {

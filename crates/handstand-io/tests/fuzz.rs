@@ -14,7 +14,15 @@ use handstand_io::read::{preprocess, Format, ReadOptions};
 use handstand_io::subject_toml::parse_subject;
 use handstand_io::trial_csv::parse_trial_csv;
 use proptest::prelude::*;
+use shared_data::shared_data;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+#[path = "../../../tests/support/shared_data.rs"]
+mod shared_data;
+
+/// Read once, not once per case (and the skip said once).
+static REAL_C3D_SEEDS: OnceLock<Vec<Vec<u8>>> = OnceLock::new();
 
 fn cases() -> u32 {
     std::env::var("HANDSTAND_FUZZ_CASES")
@@ -23,11 +31,18 @@ fn cases() -> u32 {
         .unwrap_or(256)
 }
 
-fn shared(rel: &str) -> Vec<u8> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data")
-        .join(rel);
-    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+/// The real C3D files that seed the mutations: all four, or none without shared/.
+fn real_c3d_seeds() -> Vec<Vec<u8>> {
+    [
+        "c3d/sample_01/Eb015vr.c3d",
+        "c3d/sample_02/sgi_int.c3d",
+        "c3d/sample_16/giant.c3d",
+        "c3d/sample_16/golf.c3d",
+    ]
+    .iter()
+    .map_while(|rel| shared_data(rel))
+    .map(|p| std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
+    .collect()
 }
 
 fn example(name: &str) -> String {
@@ -83,10 +98,14 @@ proptest! {
 
     #[test]
     fn c3d_mutated_real_files(which in 0usize..4, e in edits()) {
-        let seed = shared(["c3d/sample_01/Eb015vr.c3d", "c3d/sample_02/sgi_int.c3d", "c3d/sample_16/giant.c3d", "c3d/sample_16/golf.c3d"][which]);
+        let seeds = REAL_C3D_SEEDS.get_or_init(real_c3d_seeds);
+        if seeds.len() < 4 {
+            return Ok(());
+        }
+        let seed = &seeds[which];
         // Mutations concentrate on the header and parameter section, where structure lives.
         let e: Vec<_> = e.into_iter().map(|(at, v, k)| (at % 4096.min(seed.len()), v, k)).collect();
-        c3d_checked(&mutate(&seed, &e));
+        c3d_checked(&mutate(seed, &e));
     }
 
     #[test]

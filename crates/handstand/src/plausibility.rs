@@ -132,9 +132,56 @@ pub fn compare_lengths(given_m: f64, digitized_m: f64) -> LengthAgreement {
     }
 }
 
+/// Body masses, kg, of people who press to a handstand: from a young child (a 6-year-old
+/// weighs about 20 kg) to a heavy adult athlete. Outside it the mass is more likely a wrong
+/// unit (158 kg is 158 lb, 71.7 kg) than a gymnast, so it is a warning, not an error.
+pub const PLAUSIBLE_BODY_MASS_KG: (f64, f64) = (20.0, 150.0);
+
+/// Kilograms in a pound (avoirdupois), exact by definition.
+pub const KG_PER_POUND: f64 = 0.453_592_37;
+
+/// Whether a body mass is a person's who presses (`PLAUSIBLE_BODY_MASS_KG`, ends included).
+pub fn body_mass_plausible(mass_kg: f64) -> bool {
+    (PLAUSIBLE_BODY_MASS_KG.0..=PLAUSIBLE_BODY_MASS_KG.1).contains(&mass_kg)
+}
+
+/// Durations, s, of a press from IP to FP: the paper's films took 3.7-6.0 s (Table 2), and a
+/// slow, controlled press in training about twice that. Far outside, the torques describe a
+/// throw or a hold, not a press.
+pub const PLAUSIBLE_PRESS_TIME_S: (f64, f64) = (2.0, 12.0);
+
+/// Whether a press of this duration, IP to FP, is one a gymnast performs.
+pub fn press_time_plausible(time_s: f64) -> bool {
+    (PLAUSIBLE_PRESS_TIME_S.0..=PLAUSIBLE_PRESS_TIME_S.1).contains(&time_s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn body_masses_and_press_times_have_closed_ranges() {
+        for (kg, ok) in [
+            (19.9, false),
+            (20.0, true),
+            (68.0, true),
+            (150.0, true),
+            (158.0, false),
+        ] {
+            assert_eq!(body_mass_plausible(kg), ok, "{kg} kg");
+        }
+        for (s, ok) in [
+            (0.5, false),
+            (1.99, false),
+            (2.0, true),
+            (5.9, true),
+            (12.0, true),
+            (12.5, false),
+        ] {
+            assert_eq!(press_time_plausible(s), ok, "{s} s");
+        }
+        assert!((158.0 * KG_PER_POUND - 71.667).abs() < 1e-3);
+    }
 
     const BODY: [f64; 3] = [0.60, 0.53, 0.92];
 

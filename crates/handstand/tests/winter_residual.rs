@@ -1,18 +1,19 @@
 //! Winter's residual analysis on Winter's own raw walking data (shared/data/winter, read in
 //! place, never copied): real digitizing noise, for which Winter (2009) filtered at about 6 Hz.
 
-use handstand::filter::residual_analysis;
-use std::path::PathBuf;
+#[path = "../../../tests/support/shared_data.rs"]
+mod shared_data;
 
-fn winter_table() -> (f64, Vec<(String, Vec<f64>)>) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/winter/WinterTableA1.txt");
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e} (the shared reference data must sit beside the repository)",
-            path.display()
-        )
-    });
+use handstand::filter::residual_analysis;
+
+/// Named columns of coordinates.
+type Columns = Vec<(String, Vec<f64>)>;
+
+/// The sampling rate and the named columns of Winter's Table A.1; None (said on the
+/// terminal) without shared/ beside the clone.
+fn winter_table() -> Option<(f64, Columns)> {
+    let path = shared_data::shared_data("winter/WinterTableA1.txt")?;
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let names: Vec<String> = lines
         .next()
@@ -37,12 +38,14 @@ fn winter_table() -> (f64, Vec<(String, Vec<f64>)>) {
             ));
         }
     }
-    (fs, columns)
+    Some((fs, columns))
 }
 
 #[test]
 fn residual_analysis_chooses_winters_cutoff_for_his_gait_data() {
-    let (fs, columns) = winter_table();
+    let Some((fs, columns)) = winter_table() else {
+        return;
+    };
     assert!((fs - 69.95).abs() < 0.05, "{fs}");
     let mut chosen: Vec<f64> = columns
         .iter()

@@ -161,6 +161,20 @@ fn matching(set: &MarkerSet, wanted: &[String]) -> Vec<usize> {
         .collect()
 }
 
+/// The one marker named by the joint's word alone (`Wrist`, `shoulder`: a Kinovea export, or
+/// handstand's own markers.trc), when the set has no marker of that joint with a side: then
+/// it is the one side there is, whichever side was asked for.
+fn unsided(set: &MarkerSet, joint: usize) -> Option<usize> {
+    let sided = [true, false]
+        .iter()
+        .any(|&left| !matching(set, &default_names(joint, left)).is_empty());
+    let words: Vec<String> = joint_words(joint).iter().map(|w| w.to_string()).collect();
+    match (sided, matching(set, &words).as_slice()) {
+        (false, [m]) => Some(*m),
+        _ => None,
+    }
+}
+
 /// Which marker(s) stand for each joint: one index, or two to average.
 pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<[Vec<usize>; 4], MarkerError> {
     let pick = |joint: usize, left: bool| -> Result<usize, MarkerError> {
@@ -206,6 +220,7 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<[Vec<usize>; 4],
     for (j, slot) in out.iter_mut().enumerate() {
         *slot = match (opts.side, &opts.names[j]) {
             (_, Some(_)) => vec![pick(j, false)?],
+            (_, None) if unsided(set, j).is_some() => unsided(set, j).into_iter().collect(),
             (Side::Right, None) => vec![pick(j, false)?],
             (Side::Left, None) => vec![pick(j, true)?],
             (Side::Mean, None) => vec![pick(j, true)?, pick(j, false)?],
@@ -295,7 +310,15 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
                 .collect()
         })
         .collect();
-    let mut notes = Vec::new();
+    let mut notes: Vec<String> = (0..4)
+        .filter(|&j| opts.names[j].is_none() && unsided(set, j).is_some())
+        .map(|j| {
+            format!(
+                "{}: marker '{}' names no side; taken as the one side there is",
+                JOINTS[j], set.names[chosen[j][0]][0]
+            )
+        })
+        .collect();
     let (h, v, plane_name) = if set.three_d {
         let plane = match opts.plane {
             Plane::Auto => {
@@ -487,6 +510,42 @@ mod tests {
             .unwrap_err()
             .message
             .contains("no marker matches 'toe' for the ankle"));
+    }
+
+    #[test]
+    fn unsided_names_are_the_one_side_there_is() {
+        // A Kinovea export, handstand's own markers.trc: one marker per joint, no side.
+        let s = set(&["Wrist", "shoulder", "Hip", "ANKLE", "Nose"]);
+        for side in [Side::Right, Side::Left, Side::Mean] {
+            let o = MarkerOptions {
+                side,
+                plane: Plane::Xy,
+                ..Default::default()
+            };
+            assert_eq!(
+                resolve(&s, &o).unwrap(),
+                [vec![0], vec![1], vec![2], vec![3]],
+                "{side:?}"
+            );
+            let (_, c) = to_trial(&s, &o).unwrap();
+            assert!(
+                c.notes.contains(
+                    &"wrist: marker 'Wrist' names no side; taken as the one side there is"
+                        .to_string()
+                ),
+                "{:?}",
+                c.notes
+            );
+        }
+        // With a sided marker of the joint present, the bare name is not a side.
+        let s = set(&["Wrist", "LWrist", "RShoulder", "RHip", "RAnkle"]);
+        assert_eq!(
+            resolve(&s, &MarkerOptions::default()).unwrap_err().hint,
+            Some(Hint::MarkerName(0))
+        );
+        // Two bare markers of one joint are no single side either.
+        let s = set(&["Wrist", "wrist", "RShoulder", "RHip", "RAnkle"]);
+        assert!(resolve(&s, &MarkerOptions::default()).is_err());
     }
 
     #[test]
