@@ -39,6 +39,8 @@ fn hint(h: Hint) -> String {
                 ReadOption::MinConfidence => "--min-confidence",
                 ReadOption::Person => "--person",
                 ReadOption::ImageSize => "--image-size",
+                ReadOption::HipCentre => "--hip-centre",
+                ReadOption::ShoulderOffset => "--shoulder-offset",
             }
         ),
         Hint::Units(Some(Unit::Pixels)) => "give --units px with a calibration: --scale, --calibrate or --calibrate-from-subject".into(),

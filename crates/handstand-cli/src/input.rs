@@ -5,7 +5,7 @@ use crate::failure::Failure;
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
 use handstand_io::formats::keypoints::Person;
-use handstand_io::formats::markers::{Calibration, Plane, Side};
+use handstand_io::formats::markers::{Calibration, HipMethod, Plane, Side};
 use handstand_io::read::{read_trial, Format as FileFormat, LoadedTrial, ReadOptions};
 use handstand_io::Unit;
 use std::path::Path;
@@ -123,6 +123,33 @@ pub struct InputArgs {
     /// frames either side and N_SIGMAS robust standard deviations, e.g. 5,3.
     #[arg(long, value_parser = parse_hampel)]
     pub hampel: Option<(usize, f64)>,
+
+    /// 3D marker sets (TRC, C3D) with pelvis markers: the hip joint centre regression,
+    /// harrington (Harrington et al. 2007, from pelvis width and depth) or davis (Davis et al.
+    /// 1991, Plug-in Gait's, from the leg length ASIS to ankle) [default: harrington].
+    #[arg(long, value_enum)]
+    pub hip_centre: Option<HipCentreArg>,
+
+    /// 3D marker sets with acromion markers: the subject's shoulder offset in mm, the
+    /// glenohumeral centre that far below the acromion marker along the trunk [default: 0.17 x
+    /// the distance between the two acromion markers, Rab et al. 2002], e.g. --shoulder-offset 45.
+    #[arg(long, value_name = "MM", value_parser = parse_shoulder_offset)]
+    pub shoulder_offset: Option<f64>,
+}
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HipCentreArg {
+    Harrington,
+    Davis,
+}
+
+fn parse_shoulder_offset(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(mm) if mm.is_finite() && (0.0..=200.0).contains(&mm) => Ok(mm),
+        _ => Err(format!(
+            "'{s}' is not a shoulder offset: give millimetres from 0 to 200, e.g. 45"
+        )),
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -277,6 +304,11 @@ impl InputArgs {
             image_size: self.image_size,
             hampel: self.hampel,
             max_gap_frames: max_gap,
+            hip_centre: self.hip_centre.map(|h| match h {
+                HipCentreArg::Harrington => HipMethod::Harrington,
+                HipCentreArg::Davis => HipMethod::Davis,
+            }),
+            shoulder_offset_m: self.shoulder_offset.map(|mm| mm / 1000.0),
         })
     }
 }

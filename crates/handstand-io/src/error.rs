@@ -53,6 +53,8 @@ pub enum ReadOption {
     MinConfidence,
     Person,
     ImageSize,
+    HipCentre,
+    ShoulderOffset,
 }
 
 /// Length units of coordinates in files.

@@ -24,7 +24,7 @@ use crate::formats::keypoints::{
     parse_mediapipe_csv, parse_mediapipe_json, read_openpose_dir, Person,
 };
 use crate::formats::markers::{
-    hampel, to_trial, Calibration, MarkerOptions, MarkerSet, Plane, Side,
+    hampel, to_trial, Calibration, HipMethod, MarkerOptions, MarkerSet, Plane, Side,
 };
 use crate::formats::{c3d, kinovea, trc};
 use crate::trial_csv::{parse_trial_csv, JOINT_COLUMNS};
@@ -168,6 +168,10 @@ pub struct ReadOptions {
     /// Hampel filter (half window in frames, threshold in robust standard deviations).
     pub hampel: Option<(usize, f64)>,
     pub max_gap_frames: usize,
+    /// How the hip centre is estimated from 3D pelvis markers (None: Harrington et al. 2007).
+    pub hip_centre: Option<HipMethod>,
+    /// The glenohumeral centre this far below the acromion marker, m (3D marker sets).
+    pub shoulder_offset_m: Option<f64>,
 }
 
 impl Default for ReadOptions {
@@ -186,6 +190,8 @@ impl Default for ReadOptions {
             image_size: None,
             hampel: None,
             max_gap_frames: DEFAULT_MAX_GAP_FRAMES,
+            hip_centre: None,
+            shoulder_offset_m: None,
         }
     }
 }
@@ -270,6 +276,18 @@ fn check_applicable(path: &Path, format: Format, o: &ReadOptions) -> Result<(), 
     let has_times = matches!(format, Format::Trc | Format::C3d | Format::Kinovea);
     if o.plane.is_some() && !three_d {
         return refuse("a plane (for 3D data)", ReadOption::Plane);
+    }
+    if o.hip_centre.is_some() && !three_d {
+        return refuse(
+            "a hip-centre regression (for 3D pelvis markers)",
+            ReadOption::HipCentre,
+        );
+    }
+    if o.shoulder_offset_m.is_some() && !three_d {
+        return refuse(
+            "a shoulder offset (for 3D acromion markers)",
+            ReadOption::ShoulderOffset,
+        );
     }
     if o.side.is_some() && format == Format::Csv {
         return refuse(
@@ -473,6 +491,8 @@ pub fn preprocess(
         side: o.side.unwrap_or(Side::Right),
         plane: o.plane.unwrap_or(Plane::Auto),
         calibration: o.calibration,
+        hip_method: o.hip_centre.unwrap_or_default(),
+        shoulder_offset_m: o.shoulder_offset_m,
     };
     if format == Format::Csv {
         for (slot, joint) in marker_opts.names.iter_mut().zip(JOINT_COLUMNS) {

@@ -2,6 +2,8 @@
 //! `Trial`: which markers are the wrist, shoulder, hip and ankle, which side, which plane of
 //! a 3D recording, and how pixels become metres.
 
+use super::joint_centres::{self as jc, Pelvis, P3, RAB_SHOULDER_SHARE};
+use super::marker_sets::{is_sided, recognise, Landmark, MarkerSetDef, MARKER_SETS};
 use crate::error::Hint;
 use crate::read::Location;
 use handstand::analysis::Trial;
@@ -101,6 +103,11 @@ pub struct MarkerOptions {
     pub side: Side,
     pub plane: Plane,
     pub calibration: Calibration,
+    /// How the hip centre is estimated from pelvis markers.
+    pub hip_method: HipMethod,
+    /// The subject's shoulder offset, m: the glenohumeral centre this far below the acromion
+    /// marker (None: Rab et al. 2002 from the two acromion markers).
+    pub shoulder_offset_m: Option<f64>,
 }
 
 impl Default for MarkerOptions {
@@ -110,47 +117,32 @@ impl Default for MarkerOptions {
             side: Side::Right,
             plane: Plane::Auto,
             calibration: Calibration::FileUnits,
+            hip_method: HipMethod::default(),
+            shoulder_offset_m: None,
         }
     }
 }
 
-/// Lowercase letters and digits only: `R_Wrist`, `RWrist` and `right wrist` compare alike.
+/// The name as marker sets compare it: a subject prefix (`Matt:RASI`, `IS070607:LASI`, as
+/// Vicon Nexus writes) dropped, then lowercase letters and digits only: `R_Wrist`, `RWrist`,
+/// `right wrist` and `Matt:rwrist` compare alike.
 pub fn normalize(name: &str) -> String {
-    name.chars()
+    let bare = name.rsplit_once(':').map_or(name, |(_, n)| n);
+    bare.chars()
         .filter(|c| c.is_alphanumeric())
         .flat_map(char::to_lowercase)
         .collect()
 }
 
-/// Words for each joint across the common layouts (OpenPose, MediaPipe, Vicon Plug-in Gait,
-/// SIMI's German descriptions).
+/// Words for each joint alone, for a marker that names no side (a Kinovea export,
+/// handstand's own markers.trc).
 fn joint_words(joint: usize) -> &'static [&'static str] {
     match joint {
-        0 => &["wrist", "wri", "wra", "wrs", "handgelenk"],
-        1 => &["shoulder", "sho", "shoulderjoint", "schulter", "acromion"],
-        2 => &["hip", "hipjoint", "gtr", "trochanter", "hüfte", "huefte"],
-        _ => &["ankle", "ank", "malleolus", "knöchel", "knoechel"],
+        0 => &["wrist", "handgelenk"],
+        1 => &["shoulder", "schulter"],
+        2 => &["hip", "hüfte", "huefte"],
+        _ => &["ankle", "knöchel", "knoechel"],
     }
-}
-
-fn side_words(left: bool) -> &'static [&'static str] {
-    if left {
-        &["l", "left", "li", "links"]
-    } else {
-        &["r", "right", "re", "rechts"]
-    }
-}
-
-/// The default names for a joint on one side: side word before or after the joint word.
-fn default_names(joint: usize, left: bool) -> Vec<String> {
-    let mut out = Vec::new();
-    for j in joint_words(joint) {
-        for s in side_words(left) {
-            out.push(format!("{s}{j}"));
-            out.push(format!("{j}{s}"));
-        }
-    }
-    out
 }
 
 /// Markers whose names (normalized) equal one of `wanted` (normalized).
@@ -161,13 +153,15 @@ fn matching(set: &MarkerSet, wanted: &[String]) -> Vec<usize> {
         .collect()
 }
 
-/// The one marker named by the joint's word alone (`Wrist`, `shoulder`: a Kinovea export, or
-/// handstand's own markers.trc), when the set has no marker of that joint with a side: then
-/// it is the one side there is, whichever side was asked for.
+/// The one marker named by the joint's word alone (`Wrist`, `shoulder`), when the set has no
+/// sided marker of that joint's landmarks in any marker set: it is the one side there is,
+/// whichever side was asked for.
 fn unsided(set: &MarkerSet, joint: usize) -> Option<usize> {
-    let sided = [true, false]
-        .iter()
-        .any(|&left| !matching(set, &default_names(joint, left)).is_empty());
+    let sided = MARKER_SETS.iter().any(|def| {
+        landmarks_of(joint)
+            .iter()
+            .any(|&l| [true, false].iter().any(|&left| !sided_hits(set, def, l, left).is_empty()))
+    });
     let words: Vec<String> = joint_words(joint).iter().map(|w| w.to_string()).collect();
     match (sided, matching(set, &words).as_slice()) {
         (false, [m]) => Some(*m),
@@ -175,28 +169,370 @@ fn unsided(set: &MarkerSet, joint: usize) -> Option<usize> {
     }
 }
 
-/// Which marker(s) stand for each joint: one index, or two to average.
-pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<[Vec<usize>; 4], MarkerError> {
-    let pick = |joint: usize, left: bool| -> Result<usize, MarkerError> {
-        let (wanted, what) = match &opts.names[joint] {
-            Some(n) => (vec![n.clone()], format!("'{n}'")),
-            None => (
-                default_names(joint, left),
-                format!(
-                    "a {} {} marker (e.g. {}{})",
+/// The landmarks a joint can be found from.
+fn landmarks_of(joint: usize) -> &'static [Landmark] {
+    use Landmark::*;
+    match joint {
+        0 => &[WristJoint, WristA, WristB, WristMarker],
+        1 => &[ShoulderJoint, Acromion],
+        2 => &[HipJoint, Asis, Psis, Trochanter],
+        _ => &[AnkleJoint, LateralMalleolus, MedialMalleolus],
+    }
+}
+
+/// The markers that are `landmark` of `def` on one side.
+fn sided_hits(set: &MarkerSet, def: &MarkerSetDef, landmark: Landmark, left: bool) -> Vec<usize> {
+    let words: Vec<&str> = def.words(landmark).collect();
+    (0..set.names.len())
+        .filter(|&m| {
+            set.names[m].iter().any(|n| {
+                let n = normalize(n);
+                words.iter().any(|w| is_sided(&n, w, left))
+            })
+        })
+        .collect()
+}
+
+/// The markers that are the unsided `landmark` of `def`.
+fn unsided_hits(set: &MarkerSet, def: &MarkerSetDef, landmark: Landmark) -> Vec<usize> {
+    let words: Vec<&str> = def.unsided_names(landmark).collect();
+    (0..set.names.len())
+        .filter(|&m| set.names[m].iter().any(|n| words.contains(&normalize(n).as_str())))
+        .collect()
+}
+
+/// How the hip joint centre is estimated from the pelvis markers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum HipMethod {
+    /// Harrington et al. (2007): the default (`joint_centres::harrington_hip`).
+    #[default]
+    Harrington,
+    /// Davis et al. (1991), as Plug-in Gait (`joint_centres::davis_hip`).
+    Davis,
+}
+
+/// Plug-in Gait's default marker diameter is 14 mm; Davis's regression needs the radius.
+pub const DEFAULT_MARKER_RADIUS_M: f64 = 0.007;
+
+/// How one joint of one side is found in the markers.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointSource {
+    /// One marker (a keypoint or a joint-centre marker, or the best landmark there is).
+    Marker(usize),
+    /// Halfway between two markers (the wrist bar, the two malleoli).
+    Midpoint(usize, usize),
+    /// A regression from the pelvis: both ASIS and the posterior markers (averaged).
+    Hip {
+        method: HipMethod,
+        right: bool,
+        right_asis: usize,
+        left_asis: usize,
+        posterior: Vec<usize>,
+        /// Davis's leg length, m (ASIS to the ankle marker, median over the frames).
+        leg_length_m: f64,
+    },
+    /// The acromion marker lowered along the trunk (towards the hip centres) by `offset_m`.
+    BelowAcromion { acromion: usize, offset_m: f64 },
+}
+
+impl JointSource {
+    /// The markers it reads, the first being the one a problem is reported at.
+    pub fn markers(&self) -> Vec<usize> {
+        match self {
+            JointSource::Marker(m) => vec![*m],
+            JointSource::Midpoint(a, b) => vec![*a, *b],
+            JointSource::Hip {
+                right,
+                right_asis,
+                left_asis,
+                posterior,
+                ..
+            } => {
+                let (near, far) = if *right {
+                    (*right_asis, *left_asis)
+                } else {
+                    (*left_asis, *right_asis)
+                };
+                [vec![near, far], posterior.clone()].concat()
+            }
+            JointSource::BelowAcromion { acromion, .. } => vec![*acromion],
+        }
+    }
+
+    /// Its position in frame `f`, file units; `hip` is the hip centre of that frame (for
+    /// `BelowAcromion`, which lowers the acromion towards it). NaN where a marker it needs is
+    /// missing.
+    fn point(&self, set: &MarkerSet, f: usize, metres_per_unit: f64, hip: P3) -> P3 {
+        let p = |m: usize| set.points[m][f];
+        let in_m = |m: usize| p(m).map(|v| v * metres_per_unit);
+        let to_units = |q: P3| q.map(|v| v / metres_per_unit);
+        match self {
+            JointSource::Marker(m) => p(*m),
+            JointSource::Midpoint(a, b) => jc::midpoint(p(*a), p(*b)),
+            JointSource::Hip {
+                method,
+                right,
+                right_asis,
+                left_asis,
+                posterior,
+                leg_length_m,
+            } => {
+                let back = posterior
+                    .iter()
+                    .map(|&m| in_m(m))
+                    .reduce(jc::midpoint)
+                    .unwrap_or([f64::NAN; 3]);
+                let pelvis = Pelvis::from_markers(in_m(*right_asis), in_m(*left_asis), back);
+                to_units(match method {
+                    HipMethod::Harrington => jc::harrington_hip(&pelvis, *right),
+                    HipMethod::Davis => {
+                        jc::davis_hip(&pelvis, *leg_length_m, DEFAULT_MARKER_RADIUS_M, *right)
+                    }
+                })
+            }
+            JointSource::BelowAcromion { acromion, offset_m } => {
+                let down = [0, 1, 2].map(|k| hip[k] - p(*acromion)[k]);
+                to_units(jc::shoulder_below_acromion(
+                    in_m(*acromion),
+                    down,
+                    *offset_m,
+                ))
+            }
+        }
+    }
+}
+
+/// One joint of one side as found: where from, and what to tell the user.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FoundJoint {
+    pub source: JointSource,
+    /// How, for the summary: `midpoint of RWRA and RWRB`.
+    pub how: String,
+    /// What the user should know about its accuracy, if anything.
+    pub note: Option<String>,
+}
+
+fn label(set: &MarkerSet, m: usize) -> String {
+    set.names[m].join(" / ")
+}
+
+/// The median over the frames of a distance between two markers, metres (NaN frames skipped).
+fn median_distance(set: &MarkerSet, a: usize, b: usize, metres_per_unit: f64) -> f64 {
+    let d: Vec<f64> = (0..set.time_s.len())
+        .map(|f| jc::distance(set.points[a][f], set.points[b][f]) * metres_per_unit)
+        .filter(|d| d.is_finite())
+        .collect();
+    if d.is_empty() {
+        f64::NAN
+    } else {
+        median(d)
+    }
+}
+
+/// Finds joint `joint` of one side with the landmarks of `def`, by the first method that
+/// has its markers (docs/INPUT.md lists the order). Err: a landmark name matches several
+/// markers.
+fn find_in(
+    set: &MarkerSet,
+    def: &MarkerSetDef,
+    joint: usize,
+    left: bool,
+    opts: &MarkerOptions,
+) -> Result<Option<FoundJoint>, MarkerError> {
+    use Landmark::*;
+    let one = |l: Landmark, left: bool| -> Result<Option<usize>, MarkerError> {
+        match sided_hits(set, def, l, left).as_slice() {
+            [] => Ok(None),
+            [m] => Ok(Some(*m)),
+            many => Err(MarkerError {
+                message: format!(
+                    "the {} {} of the {} markers matches {} markers ({}): the {} marker must be named exactly",
                     if left { "left" } else { "right" },
                     JOINTS[joint],
-                    if left { "L" } else { "R" },
-                    capitalize(JOINTS[joint])
+                    def.name,
+                    many.len(),
+                    many.iter().map(|&m| label(set, m)).collect::<Vec<_>>().join(", "),
+                    JOINTS[joint]
                 ),
-            ),
-        };
-        let hits = matching(set, &wanted);
-        match hits.as_slice() {
-            [m] => Ok(*m),
+                hint: Some(Hint::MarkerName(joint)),
+            }),
+        }
+    };
+    let found = |source: JointSource, how: String, note: Option<String>| {
+        Ok(Some(FoundJoint { source, how, note }))
+    };
+    let mpu = set.metres_per_unit.filter(|_| set.three_d);
+    match joint {
+        0 => {
+            if let Some(m) = one(WristJoint, left)? {
+                return found(JointSource::Marker(m), label(set, m), None);
+            }
+            match (one(WristA, left)?, one(WristB, left)?) {
+                (Some(a), Some(b)) => found(
+                    JointSource::Midpoint(a, b),
+                    format!("midpoint of {} and {}", label(set, a), label(set, b)),
+                    None,
+                ),
+                (Some(m), None) | (None, Some(m)) => found(
+                    JointSource::Marker(m),
+                    label(set, m),
+                    Some(format!("wrist: one wrist marker ({}) taken as the joint centre; with a second one across the wrist their midpoint would be used", label(set, m))),
+                ),
+                (None, None) => match one(WristMarker, left)? {
+                    Some(m) => found(JointSource::Marker(m), label(set, m), Some(format!("wrist: the wrist marker {} taken as the joint centre (a skin marker, about half the wrist's thickness from it)", label(set, m)))),
+                    None => Ok(None),
+                },
+            }
+        }
+        1 => {
+            if let Some(m) = one(ShoulderJoint, left)? {
+                return found(JointSource::Marker(m), label(set, m), None);
+            }
+            let Some(a) = one(Acromion, left)? else {
+                return Ok(None);
+            };
+            let other = one(Acromion, !left)?;
+            match (opts.shoulder_offset_m, mpu, other) {
+                (Some(offset_m), Some(_), _) => found(
+                    JointSource::BelowAcromion { acromion: a, offset_m },
+                    format!("{}, {:.0} mm below it along the trunk (the given shoulder offset)", label(set, a), offset_m * 1000.0),
+                    None,
+                ),
+                (None, Some(mpu), Some(b)) => {
+                    let offset_m = RAB_SHOULDER_SHARE * median_distance(set, a, b, mpu);
+                    found(
+                        JointSource::BelowAcromion { acromion: a, offset_m },
+                        format!("{}, {:.0} mm below it along the trunk: 0.17 x the distance between the acromion markers (Rab, Petuskey and Bagley 2002)", label(set, a), offset_m * 1000.0),
+                        None,
+                    )
+                }
+                _ => found(
+                    JointSource::Marker(a),
+                    label(set, a),
+                    Some(format!("shoulder: the acromion marker {} taken as the joint centre; it sits above the glenohumeral centre by about 17 % of the shoulder width (Rab et al. 2002), so the arms read longer and the trunk shorter by that much (a 3D file with both acromion markers, or --shoulder-offset, corrects it)", label(set, a))),
+                ),
+            }
+        }
+        2 => {
+            if let Some(m) = one(HipJoint, left)? {
+                return found(JointSource::Marker(m), label(set, m), None);
+            }
+            let asis = (one(Asis, false)?, one(Asis, true)?);
+            let psis = (one(Psis, false)?, one(Psis, true)?);
+            let sacrum = match unsided_hits(set, def, Sacrum).as_slice() {
+                [m] => Some(*m),
+                _ => None,
+            };
+            let posterior = match (psis, sacrum) {
+                ((Some(r), Some(l)), _) => Some(vec![r, l]),
+                (_, Some(s)) => Some(vec![s]),
+                _ => None,
+            };
+            if let (Some(mpu), (Some(ra), Some(la)), Some(posterior)) = (mpu, asis, posterior) {
+                let near = if left { la } else { ra };
+                let ankle = sided_hits(set, def, LateralMalleolus, left)
+                    .first()
+                    .or(sided_hits(set, def, MedialMalleolus, left).first())
+                    .copied();
+                let leg_length_m = ankle.map_or(f64::NAN, |k| median_distance(set, near, k, mpu));
+                let method = match (opts.hip_method, leg_length_m.is_finite()) {
+                    (HipMethod::Davis, true) => HipMethod::Davis,
+                    _ => HipMethod::Harrington,
+                };
+                let names = [vec![ra, la], posterior.clone()]
+                    .concat()
+                    .iter()
+                    .map(|&m| label(set, m))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                let how = match method {
+                    HipMethod::Harrington => format!("Harrington et al. 2007 regression from {names}"),
+                    HipMethod::Davis => format!("Davis et al. 1991 regression from {names}, leg length {:.0} mm", leg_length_m * 1000.0),
+                };
+                let note = (opts.hip_method == HipMethod::Davis && method == HipMethod::Harrington)
+                    .then(|| "hip: Davis et al. 1991 needs the leg length (an ankle marker on that side); Harrington et al. 2007 used instead".to_string());
+                return found(
+                    JointSource::Hip {
+                        method,
+                        right: !left,
+                        right_asis: ra,
+                        left_asis: la,
+                        posterior,
+                        leg_length_m,
+                    },
+                    how,
+                    note,
+                );
+            }
+            match one(Trochanter, left)? {
+                Some(m) => found(JointSource::Marker(m), label(set, m), Some(format!("hip: the trochanter marker {} taken as the joint centre (no pelvis markers for a regression; the greater trochanter lies a few cm from the centre)", label(set, m)))),
+                None => Ok(None),
+            }
+        }
+        _ => {
+            if let Some(m) = one(AnkleJoint, left)? {
+                return found(JointSource::Marker(m), label(set, m), None);
+            }
+            match (one(LateralMalleolus, left)?, one(MedialMalleolus, left)?) {
+                (Some(a), Some(b)) => found(
+                    JointSource::Midpoint(a, b),
+                    format!("midpoint of {} and {}", label(set, a), label(set, b)),
+                    None,
+                ),
+                (Some(m), None) | (None, Some(m)) => found(
+                    JointSource::Marker(m),
+                    label(set, m),
+                    Some(format!("ankle: the malleolus marker {} taken as the joint centre (Plug-in Gait puts the centre medial of it by half the ankle width, an offset across the sagittal plane that the projection drops)", label(set, m))),
+                ),
+                (None, None) => Ok(None),
+            }
+        }
+    }
+}
+
+/// Finds joint `joint` of one side: in the recognised set first, then in the others.
+fn find(
+    set: &MarkerSet,
+    recognised: Option<&'static MarkerSetDef>,
+    joint: usize,
+    left: bool,
+    opts: &MarkerOptions,
+) -> Result<Option<FoundJoint>, MarkerError> {
+    let others = MARKER_SETS
+        .iter()
+        .filter(|d| !recognised.is_some_and(|r| std::ptr::eq(r, *d)));
+    for def in recognised.into_iter().chain(others) {
+        if let Some(j) = find_in(set, def, joint, left, opts)? {
+            return Ok(Some(j));
+        }
+    }
+    Ok(None)
+}
+
+/// What `resolve` found: per joint, one source per side used (two for `Side::Mean`), the
+/// recognised marker set, and what the user should know.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resolved {
+    pub joints: [Vec<FoundJoint>; 4],
+    /// The name of the recognised marker set.
+    pub marker_set: Option<&'static str>,
+    pub notes: Vec<String>,
+}
+
+/// Which markers stand for each joint, and how each joint centre is found from them.
+pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<Resolved, MarkerError> {
+    let normalized: Vec<String> = set.names.iter().flatten().map(|n| normalize(n)).collect();
+    let recognised = recognise(&normalized);
+    let explicit = |joint: usize, n: &str| -> Result<FoundJoint, MarkerError> {
+        match matching(set, &[n.to_string()]).as_slice() {
+            [m] => Ok(FoundJoint {
+                source: JointSource::Marker(*m),
+                how: label(set, *m),
+                note: None,
+            }),
             [] => Err(MarkerError {
                 message: format!(
-                    "no marker matches {what} for the {} (markers: {})",
+                    "no marker matches '{n}' for the {} (markers: {})",
                     JOINTS[joint],
                     marker_list(set)
                 ),
@@ -204,36 +540,76 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<[Vec<usize>; 4],
             }),
             many => Err(MarkerError {
                 message: format!(
-                    "{what} matches {} markers ({}): the {} marker must be named exactly",
+                    "'{n}' matches {} markers ({}): the {} marker must be named exactly",
                     many.len(),
-                    many.iter()
-                        .map(|&m| set.names[m].join(" / "))
-                        .collect::<Vec<_>>()
-                        .join(", "),
+                    many.iter().map(|&m| label(set, m)).collect::<Vec<_>>().join(", "),
                     JOINTS[joint]
                 ),
                 hint: Some(Hint::MarkerName(joint)),
             }),
         }
     };
-    let mut out: [Vec<usize>; 4] = Default::default();
-    for (j, slot) in out.iter_mut().enumerate() {
-        *slot = match (opts.side, &opts.names[j]) {
-            (_, Some(_)) => vec![pick(j, false)?],
-            (_, None) if unsided(set, j).is_some() => unsided(set, j).into_iter().collect(),
-            (Side::Right, None) => vec![pick(j, false)?],
-            (Side::Left, None) => vec![pick(j, true)?],
-            (Side::Mean, None) => vec![pick(j, true)?, pick(j, false)?],
-        };
+    let sides: &[bool] = match opts.side {
+        Side::Right => &[false],
+        Side::Left => &[true],
+        Side::Mean => &[true, false],
+    };
+    let mut joints: [Vec<FoundJoint>; 4] = Default::default();
+    let mut notes = Vec::new();
+    let mut missing: Vec<String> = Vec::new();
+    for (j, slot) in joints.iter_mut().enumerate() {
+        if let Some(n) = &opts.names[j] {
+            *slot = vec![explicit(j, n)?];
+            continue;
+        }
+        if let Some(m) = unsided(set, j) {
+            notes.push(format!(
+                "{}: marker '{}' names no side; taken as the one side there is",
+                JOINTS[j], set.names[m][0]
+            ));
+            *slot = vec![FoundJoint {
+                source: JointSource::Marker(m),
+                how: label(set, m),
+                note: None,
+            }];
+            continue;
+        }
+        for &left in sides {
+            match find(set, recognised, j, left, opts)? {
+                Some(found) => slot.push(found),
+                None => missing.push(format!(
+                    "{} {}",
+                    if left { "left" } else { "right" },
+                    JOINTS[j]
+                )),
+            }
+        }
     }
-    Ok(out)
-}
-
-fn capitalize(s: &str) -> String {
-    let mut c = s.chars();
-    c.next()
-        .map(|f| f.to_uppercase().chain(c).collect())
-        .unwrap_or_default()
+    if let Some(first) = (0..4).find(|&j| joints[j].len() < sides.len() && opts.names[j].is_none() && unsided(set, j).is_none()) {
+        let e_g = |left: bool| -> String {
+            let s = if left { "L" } else { "R" };
+            format!("{s}Wrist, {s}Shoulder, {s}Hip, {s}Ankle, or a marker set's {s}WRA + {s}WRB, {s}SHO, RASI + LASI + SACR, {s}ANK")
+        };
+        return Err(MarkerError {
+            message: format!(
+                "no marker matches the {}{} (e.g. {}; docs/INPUT.md lists the marker sets) (markers: {})",
+                missing.join(", "),
+                recognised.map_or(String::new(), |d| format!(" in the {} markers", d.name)),
+                e_g(sides[0]),
+                marker_list(set)
+            ),
+            hint: Some(Hint::MarkerName(first)),
+        });
+    }
+    if let Some(def) = recognised {
+        notes.insert(0, format!("marker set: {} ({})", def.name, def.source));
+    }
+    notes.extend(joints.iter().flatten().filter_map(|f| f.note.clone()));
+    Ok(Resolved {
+        joints,
+        marker_set: recognised.map(|d| d.name),
+        notes,
+    })
 }
 
 fn marker_list(set: &MarkerSet) -> String {
@@ -292,33 +668,33 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// y flipped for image coordinates, scaled to metres. Missing samples stay NaN, for the gap
 /// filler.
 pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Conversion), MarkerError> {
-    let chosen = resolve(set, opts)?;
+    let resolved = resolve(set, opts)?;
     let frames = set.time_s.len();
-    let joint_xyz: Vec<Vec<[f64; 3]>> = chosen
-        .iter()
-        .map(|ms| {
-            (0..frames)
-                .map(|f| {
-                    let mut acc = [0.0; 3];
-                    for &m in ms {
-                        for (a, v) in acc.iter_mut().zip(set.points[m][f]) {
-                            *a += v / ms.len() as f64;
-                        }
-                    }
-                    acc
-                })
-                .collect()
+    // The regressions work in metres; a file without a unit has no 3D regression sources.
+    let mpu = set.metres_per_unit.unwrap_or(1.0);
+    let mean = |points: Vec<P3>| -> P3 {
+        let n = points.len() as f64;
+        points
+            .into_iter()
+            .fold([0.0; 3], |acc, p| [0, 1, 2].map(|k| acc[k] + p[k] / n))
+    };
+    let at = |j: usize, f: usize, hip: P3| -> P3 {
+        mean(
+            resolved.joints[j]
+                .iter()
+                .map(|found| found.source.point(set, f, mpu, hip))
+                .collect(),
+        )
+    };
+    // The hips first: the shoulder centre is found towards them.
+    let hips: Vec<P3> = (0..frames).map(|f| at(2, f, [f64::NAN; 3])).collect();
+    let joint_xyz: Vec<Vec<P3>> = (0..4)
+        .map(|j| match j {
+            2 => hips.clone(),
+            _ => (0..frames).map(|f| at(j, f, hips[f])).collect(),
         })
         .collect();
-    let mut notes: Vec<String> = (0..4)
-        .filter(|&j| opts.names[j].is_none() && unsided(set, j).is_some())
-        .map(|j| {
-            format!(
-                "{}: marker '{}' names no side; taken as the one side there is",
-                JOINTS[j], set.names[chosen[j][0]][0]
-            )
-        })
-        .collect();
+    let mut notes = resolved.notes.clone();
     let (h, v, plane_name) = if set.three_d {
         let plane = match opts.plane {
             Plane::Auto => {
@@ -380,12 +756,17 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
     let postures = (0..frames)
         .map(|f| Posture::from_joints([0, 1, 2, 3].map(|j| planar[j][f] * metres_per_unit)))
         .collect();
-    let markers = chosen.clone().map(|ms| {
-        ms.iter()
-            .map(|&m| set.names[m].join(" / "))
+    let markers = resolved.joints.clone().map(|found| {
+        found
+            .iter()
+            .map(|f| f.how.clone())
             .collect::<Vec<_>>()
             .join(" + ")
     });
+    let indices = resolved
+        .joints
+        .clone()
+        .map(|found| found.iter().flat_map(|f| f.source.markers()).collect());
     Ok((
         Trial {
             time_s: set.time_s.clone(),
@@ -393,7 +774,7 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
         },
         Conversion {
             markers,
-            indices: chosen,
+            indices,
             plane: plane_name,
             metres_per_unit,
             notes,
@@ -432,6 +813,12 @@ pub fn hampel(x: &mut [f64], half_window: usize, n_sigmas: f64, floor: f64) -> V
 mod tests {
     use super::*;
 
+    /// The markers each joint was found from.
+    fn markers_of(r: Resolved) -> [Vec<usize>; 4] {
+        r.joints
+            .map(|found| found.iter().flat_map(|f| f.source.markers()).collect())
+    }
+
     fn set(names: &[&str]) -> MarkerSet {
         let frames = 3;
         MarkerSet {
@@ -462,7 +849,7 @@ mod tests {
         ] {
             let mut all = names.to_vec();
             all.extend(["LWrist", "Nose"]);
-            let r = resolve(&set(&all), &MarkerOptions::default()).unwrap();
+            let r = markers_of(resolve(&set(&all), &MarkerOptions::default()).unwrap());
             assert_eq!(r, [vec![0], vec![1], vec![2], vec![3]], "{names:?}");
         }
     }
@@ -479,14 +866,16 @@ mod tests {
             "LAnkle",
             "RAnkle",
         ]);
-        let r = resolve(
-            &s,
-            &MarkerOptions {
-                side: Side::Mean,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let r = markers_of(
+            resolve(
+                &s,
+                &MarkerOptions {
+                    side: Side::Mean,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+        );
         assert_eq!(r[0], vec![0, 1]);
         let (t, c) = to_trial(
             &s,
@@ -504,7 +893,7 @@ mod tests {
         assert_eq!(c.markers[0], "LWrist + RWrist");
         let mut o = MarkerOptions::default();
         o.names[3] = Some("lankle".into());
-        assert_eq!(resolve(&s, &o).unwrap()[3], vec![6]);
+        assert_eq!(markers_of(resolve(&s, &o).unwrap())[3], vec![6]);
         o.names[3] = Some("toe".into());
         assert!(resolve(&s, &o)
             .unwrap_err()
@@ -523,7 +912,7 @@ mod tests {
                 ..Default::default()
             };
             assert_eq!(
-                resolve(&s, &o).unwrap(),
+                markers_of(resolve(&s, &o).unwrap()),
                 [vec![0], vec![1], vec![2], vec![3]],
                 "{side:?}"
             );
