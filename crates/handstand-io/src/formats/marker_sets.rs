@@ -277,14 +277,15 @@ impl MarkerSetDef {
 
 /// The set whose names the file holds most of (ties: the earlier in `MARKER_SETS`), if any.
 pub fn recognise(names: &[String]) -> Option<&'static MarkerSetDef> {
-    let mut best: Option<(&MarkerSetDef, usize)> = None;
-    for set in MARKER_SETS {
-        let h = set.hits(names);
-        if h > 0 && best.map_or(true, |(_, b)| h > b) {
-            best = Some((set, h));
-        }
-    }
-    best.map(|(s, _)| s)
+    MARKER_SETS
+        .iter()
+        .map(|set| (set, set.hits(names)))
+        .filter(|&(_, h)| h > 0)
+        .fold(None, |best, (set, h)| match best {
+            Some((_, b)) if b >= h => best,
+            _ => Some((set, h)),
+        })
+        .map(|(set, _)| set)
 }
 
 #[cfg(test)]
@@ -301,20 +302,103 @@ mod tests {
     fn each_set_is_recognised_from_its_own_names() {
         for (file, want) in [
             (
-                &["Matt:RASI", "Matt:LASI", "Matt:SACR", "Matt:RSHO", "Matt:RWRA", "Matt:RWRB", "Matt:RANK", "Matt:C7"][..],
+                &[
+                    "Matt:RASI",
+                    "Matt:LASI",
+                    "Matt:SACR",
+                    "Matt:RSHO",
+                    "Matt:RWRA",
+                    "Matt:RWRB",
+                    "Matt:RANK",
+                    "Matt:C7",
+                ][..],
                 "Plug-in Gait full body",
             ),
-            (&["C7", "CLAV", "RSHO", "RELB", "RWRA", "RWRB", "RFIN"][..], "Plug-in Gait upper body"),
-            (&["RASI", "LASI", "SACR", "RTHI", "RKNE", "RTIB", "RANK", "RHEE", "RTOE"][..], "Helen Hayes / Davis lower body"),
-            (&["R.ASIS", "L.ASIS", "R.PSIS", "L.PSIS", "R.Shoulder", "R.Wrist", "R.Ankle", "R.Knee"][..], "Codamotion"),
-            (&["RIAS", "LIAS", "RIPS", "LIPS", "RSAE", "RUSP", "RRSP", "RFAL", "RTAM"][..], "Qualisys sports (anatomical landmarks)"),
-            (&["r_shoulder_study", "r_lwrist_study", "r_mwrist_study", "RHJC_study", "r_ankle_study"][..], "OpenCap / Pose2Sim (_study markers)"),
-            (&["Nose", "Neck", "RShoulder", "RWrist", "MidHip", "RHip", "Lknee", "RAnkle", "LBigToe"][..], "OpenPose BODY_25 / COCO / HALPE_26 keypoints"),
-            (&["nose", "right_shoulder", "right_wrist", "right_hip", "right_ankle", "right_foot_index", "left_pinky"][..], "MediaPipe BlazePose keypoints"),
-            (&["re. Schulter", "re. Handgel", "re. Hüfte", "re. OSG", "Kopf"][..], "SIMI (German descriptions)"),
-            (&["RWRI", "RSHO", "RASI", "LASI", "V.Sacral", "RANK", "RKNE"][..], "Motion Analysis (Helen Hayes)"),
+            (
+                &["C7", "CLAV", "RSHO", "RELB", "RWRA", "RWRB", "RFIN"][..],
+                "Plug-in Gait upper body",
+            ),
+            (
+                &[
+                    "RASI", "LASI", "SACR", "RTHI", "RKNE", "RTIB", "RANK", "RHEE", "RTOE",
+                ][..],
+                "Helen Hayes / Davis lower body",
+            ),
+            (
+                &[
+                    "R.ASIS",
+                    "L.ASIS",
+                    "R.PSIS",
+                    "L.PSIS",
+                    "R.Shoulder",
+                    "R.Wrist",
+                    "R.Ankle",
+                    "R.Knee",
+                ][..],
+                "Codamotion",
+            ),
+            (
+                &[
+                    "RIAS", "LIAS", "RIPS", "LIPS", "RSAE", "RUSP", "RRSP", "RFAL", "RTAM",
+                ][..],
+                "Qualisys sports (anatomical landmarks)",
+            ),
+            (
+                &[
+                    "r_shoulder_study",
+                    "r_lwrist_study",
+                    "r_mwrist_study",
+                    "RHJC_study",
+                    "r_ankle_study",
+                ][..],
+                "OpenCap / Pose2Sim (_study markers)",
+            ),
+            (
+                &[
+                    "Nose",
+                    "Neck",
+                    "RShoulder",
+                    "RWrist",
+                    "MidHip",
+                    "RHip",
+                    "Lknee",
+                    "RAnkle",
+                    "LBigToe",
+                ][..],
+                "OpenPose BODY_25 / COCO / HALPE_26 keypoints",
+            ),
+            (
+                &[
+                    "nose",
+                    "right_shoulder",
+                    "right_wrist",
+                    "right_hip",
+                    "right_ankle",
+                    "right_foot_index",
+                    "left_pinky",
+                ][..],
+                "MediaPipe BlazePose keypoints",
+            ),
+            (
+                &[
+                    "re. Schulter",
+                    "re. Handgel",
+                    "re. Hüfte",
+                    "re. OSG",
+                    "Kopf",
+                ][..],
+                "SIMI (German descriptions)",
+            ),
+            (
+                &["RWRI", "RSHO", "RASI", "LASI", "V.Sacral", "RANK", "RKNE"][..],
+                "Motion Analysis (Helen Hayes)",
+            ),
         ] {
-            assert_eq!(recognise(&names(file)).map(|s| s.name), Some(want), "{file:?}");
+            assert_eq!(
+                recognise(&names(file)).map(|s| s.name),
+                Some(want),
+                "{file:?}"
+            );
         }
         assert!(recognise(&names(&["Marker1", "Marker2"])).is_none());
     }

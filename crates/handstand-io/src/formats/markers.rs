@@ -158,9 +158,11 @@ fn matching(set: &MarkerSet, wanted: &[String]) -> Vec<usize> {
 /// whichever side was asked for.
 fn unsided(set: &MarkerSet, joint: usize) -> Option<usize> {
     let sided = MARKER_SETS.iter().any(|def| {
-        landmarks_of(joint)
-            .iter()
-            .any(|&l| [true, false].iter().any(|&left| !sided_hits(set, def, l, left).is_empty()))
+        landmarks_of(joint).iter().any(|&l| {
+            [true, false]
+                .iter()
+                .any(|&left| !sided_hits(set, def, l, left).is_empty())
+        })
     });
     let words: Vec<String> = joint_words(joint).iter().map(|w| w.to_string()).collect();
     match (sided, matching(set, &words).as_slice()) {
@@ -197,7 +199,11 @@ fn sided_hits(set: &MarkerSet, def: &MarkerSetDef, landmark: Landmark, left: boo
 fn unsided_hits(set: &MarkerSet, def: &MarkerSetDef, landmark: Landmark) -> Vec<usize> {
     let words: Vec<&str> = def.unsided_names(landmark).collect();
     (0..set.names.len())
-        .filter(|&m| set.names[m].iter().any(|n| words.contains(&normalize(n).as_str())))
+        .filter(|&m| {
+            set.names[m]
+                .iter()
+                .any(|n| words.contains(&normalize(n).as_str()))
+        })
         .collect()
 }
 
@@ -446,8 +452,13 @@ fn find_in(
                     .collect::<Vec<_>>()
                     .join(", ");
                 let how = match method {
-                    HipMethod::Harrington => format!("Harrington et al. 2007 regression from {names}"),
-                    HipMethod::Davis => format!("Davis et al. 1991 regression from {names}, leg length {:.0} mm", leg_length_m * 1000.0),
+                    HipMethod::Harrington => {
+                        format!("Harrington et al. 2007 regression from {names}")
+                    }
+                    HipMethod::Davis => format!(
+                        "Davis et al. 1991 regression from {names}, leg length {:.0} mm",
+                        leg_length_m * 1000.0
+                    ),
                 };
                 let note = (opts.hip_method == HipMethod::Davis && method == HipMethod::Harrington)
                     .then(|| "hip: Davis et al. 1991 needs the leg length (an ankle marker on that side); Harrington et al. 2007 used instead".to_string());
@@ -542,7 +553,10 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<Resolved, Marker
                 message: format!(
                     "'{n}' matches {} markers ({}): the {} marker must be named exactly",
                     many.len(),
-                    many.iter().map(|&m| label(set, m)).collect::<Vec<_>>().join(", "),
+                    many.iter()
+                        .map(|&m| label(set, m))
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     JOINTS[joint]
                 ),
                 hint: Some(Hint::MarkerName(joint)),
@@ -585,7 +599,9 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<Resolved, Marker
             }
         }
     }
-    if let Some(first) = (0..4).find(|&j| joints[j].len() < sides.len() && opts.names[j].is_none() && unsided(set, j).is_none()) {
+    if let Some(first) = (0..4).find(|&j| {
+        joints[j].len() < sides.len() && opts.names[j].is_none() && unsided(set, j).is_none()
+    }) {
         let e_g = |left: bool| -> String {
             let s = if left { "L" } else { "R" };
             format!("{s}Wrist, {s}Shoulder, {s}Hip, {s}Ankle, or a marker set's {s}WRA + {s}WRB, {s}SHO, RASI + LASI + SACR, {s}ANK")
@@ -672,19 +688,14 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
     let frames = set.time_s.len();
     // The regressions work in metres; a file without a unit has no 3D regression sources.
     let mpu = set.metres_per_unit.unwrap_or(1.0);
-    let mean = |points: Vec<P3>| -> P3 {
-        let n = points.len() as f64;
-        points
-            .into_iter()
-            .fold([0.0; 3], |acc, p| [0, 1, 2].map(|k| acc[k] + p[k] / n))
-    };
+    // The mean over the sides used (one, or two for `Side::Mean`), without allocating: a
+    // file may have hundreds of thousands of frames.
     let at = |j: usize, f: usize, hip: P3| -> P3 {
-        mean(
-            resolved.joints[j]
-                .iter()
-                .map(|found| found.source.point(set, f, mpu, hip))
-                .collect(),
-        )
+        let n = resolved.joints[j].len() as f64;
+        resolved.joints[j].iter().fold([0.0; 3], |acc, found| {
+            let p = found.source.point(set, f, mpu, hip);
+            [0, 1, 2].map(|k| acc[k] + p[k] / n)
+        })
     };
     // The hips first: the shoulder centre is found towards them.
     let hips: Vec<P3> = (0..frames).map(|f| at(2, f, [f64::NAN; 3])).collect();
