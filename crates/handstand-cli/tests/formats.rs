@@ -189,6 +189,63 @@ fn openpose_folder() {
     );
 }
 
+/// subject2's press as an OpenPose folder with both sides, the left 30 px behind and 6 px
+/// above the right; in `swapped` frames the tool exchanged left and right.
+fn openpose_both_sides(name: &str, swapped: std::ops::Range<usize>) -> PathBuf {
+    let (_, p) = press();
+    let dir = scratch(name);
+    let right = [4, 2, 9, 11]; // BODY_25: RWrist, RShoulder, RHip, RAnkle
+    let left = [7, 5, 12, 14]; // LWrist, LShoulder, LHip, LAnkle
+    for (k, j) in p.iter().enumerate() {
+        let mut kp = vec![0.0; 75];
+        let (r, l) = if swapped.contains(&k) {
+            (left, right)
+        } else {
+            (right, left)
+        };
+        for (q, (&ri, &li)) in j.iter().zip(r.iter().zip(&l)) {
+            let (x, y) = to_px(*q);
+            for (i, dx, dy) in [(ri, 0.0, 0.0), (li, -30.0, -6.0)] {
+                kp[3 * i] = x + dx;
+                kp[3 * i + 1] = y + dy;
+                kp[3 * i + 2] = 0.9;
+            }
+        }
+        let body: Vec<String> = kp.iter().map(|v| v.to_string()).collect();
+        std::fs::write(dir.join(format!("press_{k:012}_keypoints.json")), format!("{{\"version\":1.3,\"people\":[{{\"person_id\":[-1],\"pose_keypoints_2d\":[{}]}}]}}", body.join(","))).unwrap();
+    }
+    dir
+}
+
+#[test]
+fn left_and_right_swapped_by_the_pose_tool_are_swapped_back() {
+    let clean = openpose_both_sides("fmt_openpose_clean", 0..0);
+    let swapped = openpose_both_sides("fmt_openpose_swapped", 60..65);
+    let args = ["--fps", "32", "--scale", "0.002"];
+    let want = summary_of(&[&[s(&clean)][..], &args].concat(), "fmt_swap_clean_out");
+    let got = summary_of(&[&[s(&swapped)][..], &args].concat(), "fmt_swap_out");
+    assert_eq!(got.phases, want.phases);
+    assert_eq!(
+        got.peak_shoulder_pct_planche,
+        want.peak_shoulder_pct_planche
+    );
+    for pair in [
+        "RWrist / LWrist",
+        "RShoulder / LShoulder",
+        "RHip / LHip",
+        "RAnkle / LAnkle",
+    ] {
+        let note =
+            format!("{pair}: left and right swapped back in 5 frame(s) (frame 60 to frame 64)");
+        assert!(
+            got.input_notes.iter().any(|n| n.starts_with(&note)),
+            "{note}: {:?}",
+            got.input_notes
+        );
+    }
+    assert!(!want.input_notes.iter().any(|n| n.contains("swapped back")));
+}
+
 #[test]
 fn mediapipe_csv_normalized() {
     let (t, p) = press();

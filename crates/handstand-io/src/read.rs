@@ -24,7 +24,8 @@ use crate::formats::keypoints::{
     parse_mediapipe_csv, parse_mediapipe_json, read_openpose_dir, Person,
 };
 use crate::formats::markers::{
-    hampel, to_trial, Calibration, HipMethod, MarkerOptions, MarkerSet, Plane, Side,
+    hampel, repair_side_swaps, to_trial, Calibration, HipMethod, MarkerOptions, MarkerSet, Plane,
+    Side,
 };
 use crate::formats::{c3d, kinovea, trc};
 use crate::trial_csv::{parse_trial_csv, JOINT_COLUMNS};
@@ -485,7 +486,11 @@ pub fn preprocess(
             true
         }
     };
-    // 3. Markers, plane, image axes, units and calibration.
+    // 3. Left and right swapped by a pose tool; markers, plane, image axes, units and
+    // calibration.
+    if matches!(format, Format::Openpose | Format::Mediapipe) {
+        notes.extend(repair_side_swaps(&mut set));
+    }
     let mut marker_opts = MarkerOptions {
         names: o.markers.clone(),
         side: o.side.unwrap_or(Side::Right),

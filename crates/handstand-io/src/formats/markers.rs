@@ -793,6 +793,99 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
     ))
 }
 
+/// Pairs of markers that are one landmark on the two sides (`RWrist`/`LWrist`,
+/// `right_knee`/`left_knee`): (right, left).
+fn side_pairs(set: &MarkerSet) -> Vec<(usize, usize)> {
+    let names: Vec<String> = set.names.iter().map(|n| normalize(&n[0])).collect();
+    let mut pairs = Vec::new();
+    for (r, n) in names.iter().enumerate() {
+        for (right, left) in [("r", "l"), ("right", "left")] {
+            let partner = n
+                .strip_prefix(right)
+                .map(|w| format!("{left}{w}"))
+                .or_else(|| n.strip_suffix(right).map(|w| format!("{w}{left}")));
+            if let Some(l) = partner.and_then(|p| names.iter().position(|m| *m == p)) {
+                if !pairs.iter().any(|&(a, _)| a == r) {
+                    pairs.push((r, l));
+                }
+            }
+        }
+    }
+    pairs
+}
+
+fn finite(p: P3) -> bool {
+    p.iter().all(|v| v.is_finite())
+}
+
+/// Pose tools swap a person's left and right limbs for a few frames, most often when the body
+/// is side-on or upside down (a known OpenPose and AlphaPose failure). A swap is a jump of
+/// both markers of a pair to where the other was: in frame f, with the previous positions
+/// R', L', the pair is swapped back when `|R - L'| + |L - R'|` is less than half of
+/// `|R - R'| + |L - L'|` and that is more than 3 times the pair's median frame-to-frame
+/// motion. Returns a note per repaired pair, naming its frames.
+pub fn repair_side_swaps(set: &mut MarkerSet) -> Vec<String> {
+    let frames = set.time_s.len();
+    let mut notes = Vec::new();
+    for (r, l) in side_pairs(set) {
+        let motion: Vec<f64> = (1..frames)
+            .map(|f| {
+                jc::distance(set.points[r][f], set.points[r][f - 1])
+                    + jc::distance(set.points[l][f], set.points[l][f - 1])
+            })
+            .filter(|d| d.is_finite())
+            .collect();
+        if motion.is_empty() {
+            continue;
+        }
+        let typical = median(motion);
+        let mut previous: Option<(P3, P3)> = None;
+        let mut repaired: Vec<usize> = Vec::new();
+        for f in 0..frames {
+            let (rf, lf) = (set.points[r][f], set.points[l][f]);
+            if !(finite(rf) && finite(lf)) {
+                continue;
+            }
+            if let Some((rp, lp)) = previous {
+                let keep = jc::distance(rf, rp) + jc::distance(lf, lp);
+                let swap = jc::distance(rf, lp) + jc::distance(lf, rp);
+                if keep > 3.0 * typical && swap < 0.5 * keep {
+                    set.points[r][f] = lf;
+                    set.points[l][f] = rf;
+                    repaired.push(f);
+                }
+            }
+            previous = Some((set.points[r][f], set.points[l][f]));
+        }
+        if !repaired.is_empty() {
+            let at = |f: usize| {
+                set.locations
+                    .get(f)
+                    .map_or_else(|| format!("frame {f}"), |l| l.to_string())
+            };
+            let mut runs: Vec<String> = Vec::new();
+            let mut start = 0;
+            for k in 1..=repaired.len() {
+                if k == repaired.len() || repaired[k] != repaired[k - 1] + 1 {
+                    runs.push(match k - start {
+                        1 => at(repaired[start]),
+                        _ => format!("{} to {}", at(repaired[start]), at(repaired[k - 1])),
+                    });
+                    start = k;
+                }
+            }
+            notes.push(format!(
+                "{} / {}: left and right swapped back in {} frame(s) ({}), where the pose tool had exchanged them",
+                set.names[r][0],
+                set.names[l][0],
+                repaired.len(),
+                runs.join(", ")
+            ));
+        }
+    }
+    notes
+}
+
 /// A Hampel filter on one coordinate: a sample further than `n_sigmas` robust standard
 /// deviations (1.4826 x the median absolute deviation) from the median of the `half_window`
 /// samples either side is an outlier and becomes missing (NaN), for the gap filler to
@@ -946,6 +1039,39 @@ mod tests {
         // Two bare markers of one joint are no single side either.
         let s = set(&["Wrist", "wrist", "RShoulder", "RHip", "RAnkle"]);
         assert!(resolve(&s, &MarkerOptions::default()).is_err());
+    }
+
+    #[test]
+    fn limbs_swapped_by_the_pose_tool_are_swapped_back() {
+        // Right and left wrists 40 units apart, moving 1 unit a frame; frames 5-7 swapped.
+        let mut s = set(&["RWrist", "LWrist", "Nose"]);
+        let frames = 12;
+        s.time_s = (0..frames).map(|k| k as f64).collect();
+        s.points = vec![
+            (0..frames).map(|f| [f as f64, 0.0, 0.0]).collect(),
+            (0..frames).map(|f| [f as f64, 40.0, 0.0]).collect(),
+            (0..frames).map(|_| [0.0, 100.0, 0.0]).collect(),
+        ];
+        let truth = s.points.clone();
+        for f in 5..8 {
+            let (a, b) = (s.points[0][f], s.points[1][f]);
+            s.points[0][f] = b;
+            s.points[1][f] = a;
+        }
+        s.points[0][10] = [f64::NAN; 3];
+        let mut expected = truth.clone();
+        expected[0][10] = [f64::NAN; 3];
+        let notes = repair_side_swaps(&mut s);
+        // Debug text, since NaN is not equal to itself.
+        assert_eq!(format!("{:?}", s.points), format!("{expected:?}"));
+        assert_eq!(
+            notes,
+            ["RWrist / LWrist: left and right swapped back in 3 frame(s) (frame 5 to frame 7), where the pose tool had exchanged them"]
+        );
+        // One marker's outlier is not a swap.
+        let mut o = s.clone();
+        o.points[0][3] = [3.0, 35.0, 0.0];
+        assert!(repair_side_swaps(&mut o).is_empty());
     }
 
     #[test]
