@@ -41,6 +41,7 @@ fn hint(h: Hint) -> String {
                 ReadOption::ImageSize => "--image-size",
                 ReadOption::HipCentre => "--hip-centre",
                 ReadOption::ShoulderOffset => "--shoulder-offset",
+                ReadOption::StaticTrial => "--static",
             }
         ),
         Hint::Units(Some(Unit::Pixels)) => "give --units px with a calibration: --scale, --calibrate or --calibrate-from-subject".into(),

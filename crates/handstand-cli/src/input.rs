@@ -135,6 +135,13 @@ pub struct InputArgs {
     /// the distance between the two acromion markers, Rab et al. 2002], e.g. --shoulder-offset 45.
     #[arg(long, value_name = "MM", value_parser = parse_shoulder_offset)]
     pub shoulder_offset: Option<f64>,
+
+    /// 3D marker sets: a static trial of the same subject and markers (standing, every marker
+    /// seen), TRC or C3D, read with the same options. Its shoulder offset (Rab et al. 2002)
+    /// and leg lengths serve every frame of the trial, so an acromion marker hidden during the
+    /// press no longer matters, e.g. --static static.c3d.
+    #[arg(long = "static", value_name = "FILE")]
+    pub static_trial: Option<std::path::PathBuf>,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -309,6 +316,7 @@ impl InputArgs {
                 HipCentreArg::Davis => HipMethod::Davis,
             }),
             shoulder_offset_m: self.shoulder_offset.map(|mm| mm / 1000.0),
+            static_trial: self.static_trial.clone(),
         })
     }
 }

@@ -434,3 +434,65 @@ fn the_c3d_org_basketball_player_is_found_by_his_german_descriptions() {
         assert!(m.contains(joint), "{joint}: {m}");
     }
 }
+
+#[test]
+fn a_static_trial_gives_the_offsets_a_hidden_marker_would() {
+    let dir = scratch("sets_static");
+    let static_trial = dir.join("static.trc");
+    write_trc(&static_trial, PLUG_IN_GAIT);
+    // The press lost its left acromion marker: Rab's offset cannot be measured in it.
+    let press = dir.join("press.trc");
+    let without_left_shoulder: Vec<Named> = PLUG_IN_GAIT
+        .iter()
+        .filter(|(n, _)| *n != "Matt:LSHO")
+        .copied()
+        .collect();
+    write_trc(&press, &without_left_shoulder);
+    let alone = analyse(&press, "sets_static_alone", &[]);
+    assert!(
+        alone
+            .input_notes
+            .iter()
+            .any(|n| n
+                .starts_with("shoulder: the acromion marker Matt:RSHO taken as the joint centre")),
+        "{:?}",
+        alone.input_notes
+    );
+    let helped = analyse(
+        &press,
+        "sets_static_helped",
+        &["--static", s(&static_trial)],
+    );
+    agrees(&helped, 0.2);
+    assert!(note(&helped, "markers: ").contains(
+        "shoulder = Matt:RSHO, 61 mm below it along the trunk (the static trial's shoulder offset, Rab et al. 2002)"
+    ));
+    assert!(
+        helped.input_notes.iter().any(|n| n
+            == "static trial: acromion markers Matt:RSHO and Matt:LSHO 360 mm apart, shoulder offset 61 mm (Rab et al. 2002)"),
+        "{:?}",
+        helped.input_notes
+    );
+    // The bare acromion reads the arms longer: the torque differs.
+    let want = reference().peak_shoulder_pct_planche;
+    assert!(
+        (alone.peak_shoulder_pct_planche - want).abs() > 0.5,
+        "{}",
+        alone.peak_shoulder_pct_planche
+    );
+    // A static trial that measures nothing, or of another kind, is refused.
+    let t = fails(&[
+        "analyze",
+        s(&press),
+        "--subject",
+        s(&example("subject2.toml")),
+        "--out",
+        s(&dir.join("x")),
+        "--static",
+        s(&example("subject2.csv")),
+    ]);
+    assert!(
+        t.contains("subject2.csv: a static trial is a 3D marker file (TRC or C3D), not handstand CSV input"),
+        "{t}"
+    );
+}

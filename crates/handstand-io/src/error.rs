@@ -55,6 +55,7 @@ pub enum ReadOption {
     ImageSize,
     HipCentre,
     ShoulderOffset,
+    StaticTrial,
 }
 
 /// Length units of coordinates in files.

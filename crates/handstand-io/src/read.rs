@@ -24,8 +24,8 @@ use crate::formats::keypoints::{
     parse_mediapipe_csv, parse_mediapipe_json, read_openpose_dir, Person,
 };
 use crate::formats::markers::{
-    hampel, repair_side_swaps, to_trial, Calibration, HipMethod, MarkerOptions, MarkerSet, Plane,
-    Side,
+    hampel, measure_static, repair_side_swaps, to_trial, Calibration, HipMethod, MarkerOptions,
+    MarkerSet, Plane, Side, StaticMeasures,
 };
 use crate::formats::{c3d, kinovea, trc};
 use crate::trial_csv::{parse_trial_csv, JOINT_COLUMNS};
@@ -173,6 +173,9 @@ pub struct ReadOptions {
     pub hip_centre: Option<HipMethod>,
     /// The glenohumeral centre this far below the acromion marker, m (3D marker sets).
     pub shoulder_offset_m: Option<f64>,
+    /// A static trial of the same 3D marker set, whose shoulder offset and leg lengths are
+    /// used for every frame (`markers::measure_static`).
+    pub static_trial: Option<std::path::PathBuf>,
 }
 
 impl Default for ReadOptions {
@@ -193,6 +196,7 @@ impl Default for ReadOptions {
             max_gap_frames: DEFAULT_MAX_GAP_FRAMES,
             hip_centre: None,
             shoulder_offset_m: None,
+            static_trial: None,
         }
     }
 }
@@ -288,6 +292,12 @@ fn check_applicable(path: &Path, format: Format, o: &ReadOptions) -> Result<(), 
         return refuse(
             "a shoulder offset (for 3D acromion markers)",
             ReadOption::ShoulderOffset,
+        );
+    }
+    if o.static_trial.is_some() && !three_d {
+        return refuse(
+            "a static trial (of a 3D marker set)",
+            ReadOption::StaticTrial,
         );
     }
     if o.side.is_some() && format == Format::Csv {
@@ -403,6 +413,37 @@ fn read_markers(
     }
 }
 
+/// Reads a static trial of a 3D marker set (TRC or C3D, the trial's own reading options) and
+/// measures it. A static trial that measures nothing is an error: it was given for a reason.
+fn read_static(path: &Path, o: &ReadOptions) -> Result<StaticMeasures, InputError> {
+    let binary = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    let text = if binary {
+        String::new()
+    } else {
+        read_text(path)?
+    };
+    let format = detect_format(path, &text);
+    if !matches!(format, Format::Trc | Format::C3d) {
+        return Err(InputError::new(
+            path,
+            format!(
+                "a static trial is a 3D marker file (TRC or C3D), not {} input",
+                format.name()
+            ),
+        ));
+    }
+    let measures = measure_static(&read_markers(path, format, o, &text)?);
+    if measures.shoulder_offset_m.is_none() && measures.leg_length_m.iter().all(Option::is_none) {
+        return Err(InputError::new(
+            path,
+            "the static trial has neither both acromion markers nor an ASIS and an ankle marker of one side of a known marker set: it measures nothing",
+        ));
+    }
+    Ok(measures)
+}
+
 /// Reads a trial in any supported format through the whole preprocessing (module docs).
 pub fn read_trial(path: &Path, o: &ReadOptions) -> Result<LoadedTrial, InputError> {
     let binary = path.is_dir()
@@ -498,7 +539,14 @@ pub fn preprocess(
         calibration: o.calibration,
         hip_method: o.hip_centre.unwrap_or_default(),
         shoulder_offset_m: o.shoulder_offset_m,
+        static_trial: match &o.static_trial {
+            Some(file) => Some(read_static(file, o)?),
+            None => None,
+        },
     };
+    if let Some(s) = &marker_opts.static_trial {
+        notes.extend(s.notes.iter().cloned());
+    }
     if format == Format::Csv {
         for (slot, joint) in marker_opts.names.iter_mut().zip(JOINT_COLUMNS) {
             slot.get_or_insert_with(|| joint.to_string());

@@ -108,6 +108,67 @@ pub struct MarkerOptions {
     /// The subject's shoulder offset, m: the glenohumeral centre this far below the acromion
     /// marker (None: Rab et al. 2002 from the two acromion markers).
     pub shoulder_offset_m: Option<f64>,
+    /// What a static trial of the same marker set measured, used before this trial's own.
+    pub static_trial: Option<StaticMeasures>,
+}
+
+/// What a static trial (the subject standing still, every marker seen) measures for the
+/// joint centres, per side (right, left).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StaticMeasures {
+    /// Rab et al.'s shoulder offset, 0.17 x the distance between the acromion markers, m.
+    pub shoulder_offset_m: Option<f64>,
+    /// Davis's leg length, ASIS to the ankle marker, m.
+    pub leg_length_m: [Option<f64>; 2],
+    /// What was measured, for the summary.
+    pub notes: Vec<String>,
+}
+
+/// Measures a static trial of a 3D marker set: the medians over its frames of the distance
+/// between the acromion markers and of each side's ASIS-to-ankle distance.
+pub fn measure_static(set: &MarkerSet) -> StaticMeasures {
+    use Landmark::*;
+    let mut m = StaticMeasures::default();
+    let (Some(mpu), true) = (set.metres_per_unit, set.three_d) else {
+        return m;
+    };
+    let normalized: Vec<String> = set.names.iter().flatten().map(|n| normalize(n)).collect();
+    let Some(def) = recognise(&normalized) else {
+        return m;
+    };
+    let single = |l: Landmark, left: bool| match sided_hits(set, def, l, left).as_slice() {
+        [k] => Some(*k),
+        _ => None,
+    };
+    if let (Some(r), Some(l)) = (single(Acromion, false), single(Acromion, true)) {
+        let d = median_distance(set, r, l, mpu);
+        if d.is_finite() {
+            m.shoulder_offset_m = Some(RAB_SHOULDER_SHARE * d);
+            m.notes.push(format!(
+                "static trial: acromion markers {} and {} {:.0} mm apart, shoulder offset {:.0} mm (Rab et al. 2002)",
+                label(set, r),
+                label(set, l),
+                d * 1000.0,
+                RAB_SHOULDER_SHARE * d * 1000.0
+            ));
+        }
+    }
+    for (i, left) in [false, true].into_iter().enumerate() {
+        let ankle = single(LateralMalleolus, left).or(single(MedialMalleolus, left));
+        if let (Some(a), Some(k)) = (single(Asis, left), ankle) {
+            let d = median_distance(set, a, k, mpu);
+            if d.is_finite() {
+                m.leg_length_m[i] = Some(d);
+                m.notes.push(format!(
+                    "static trial: leg length {:.0} mm ({} to {})",
+                    d * 1000.0,
+                    label(set, a),
+                    label(set, k)
+                ));
+            }
+        }
+    }
+    m
 }
 
 impl Default for MarkerOptions {
@@ -119,6 +180,7 @@ impl Default for MarkerOptions {
             calibration: Calibration::FileUnits,
             hip_method: HipMethod::default(),
             shoulder_offset_m: None,
+            static_trial: None,
         }
     }
 }
@@ -398,10 +460,20 @@ fn find_in(
                 return Ok(None);
             };
             let other = one(Acromion, !left)?;
-            match (opts.shoulder_offset_m, mpu, other) {
-                (Some(offset_m), Some(_), _) => found(
+            let given = opts
+                .shoulder_offset_m
+                .map(|o| (o, "the given shoulder offset"))
+                .or_else(|| {
+                    let measured = opts.static_trial.as_ref()?.shoulder_offset_m?;
+                    Some((
+                        measured,
+                        "the static trial's shoulder offset, Rab et al. 2002",
+                    ))
+                });
+            match (given, mpu, other) {
+                (Some((offset_m, whose)), Some(_), _) => found(
                     JointSource::BelowAcromion { acromion: a, offset_m },
-                    format!("{}, {:.0} mm below it along the trunk (the given shoulder offset)", label(set, a), offset_m * 1000.0),
+                    format!("{}, {:.0} mm below it along the trunk ({whose})", label(set, a), offset_m * 1000.0),
                     None,
                 ),
                 (None, Some(mpu), Some(b)) => {
@@ -440,7 +512,15 @@ fn find_in(
                     .first()
                     .or(sided_hits(set, def, MedialMalleolus, left).first())
                     .copied();
-                let leg_length_m = ankle.map_or(f64::NAN, |k| median_distance(set, near, k, mpu));
+                let side = usize::from(left);
+                let leg_length_m = match opts
+                    .static_trial
+                    .as_ref()
+                    .and_then(|s| s.leg_length_m[side])
+                {
+                    Some(measured) => measured,
+                    None => ankle.map_or(f64::NAN, |k| median_distance(set, near, k, mpu)),
+                };
                 let method = match (opts.hip_method, leg_length_m.is_finite()) {
                     (HipMethod::Davis, true) => HipMethod::Davis,
                     _ => HipMethod::Harrington,
