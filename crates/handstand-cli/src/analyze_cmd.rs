@@ -451,7 +451,8 @@ fn analyze_one(
         &subject.subject,
         &args.input.analysis_options(),
     )
-    .map_err(|e| placed(trial, &loaded, &subject, e))?;
+    .map_err(|e| placed(trial, &loaded, &subject, e))?
+    .on_apparatus(handstand_io::apparatus::of_trial(trial, &subject)?);
     let bands = args.uncertainty.options().map(|u| {
         assess(
             &loaded.trial,

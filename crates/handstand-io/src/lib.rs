@@ -1,6 +1,7 @@
 //! File formats of handstand: reading trials and subjects, writing results. The model
 //! itself lives in the `handstand` crate and does no I/O.
 
+pub mod apparatus;
 pub mod capacity_toml;
 pub mod columns;
 pub mod csv_table;

@@ -4,6 +4,7 @@
 //! name = "Subject 1"          # optional label
 //! mass_kg = 68.0              # required
 //! table = "dempster"          # optional: dempster (default), de_leva_male, de_leva_female
+//! apparatus = "floor"         # optional: parallel-bars (default, the paper's) or floor
 //! [trunk]                     # optional, as are [arms] and [legs]; every key optional
 //! length_m = 0.52
 //! mass_kg = 39.0
@@ -12,6 +13,7 @@
 //! ```
 
 use crate::error::InputError;
+use handstand::apparatus::Apparatus;
 use handstand::segments::{table_by_name, LinkOverrides, Subject, TABLE_NAMES};
 use serde::Deserialize;
 use std::path::Path;
@@ -22,6 +24,7 @@ struct SubjectFile {
     name: Option<String>,
     mass_kg: f64,
     table: Option<String>,
+    apparatus: Option<String>,
     arms: Option<ArmsFile>,
     trunk: Option<TrunkFile>,
     legs: Option<LegsFile>,
@@ -62,6 +65,8 @@ pub struct LoadedSubject {
     pub file: std::path::PathBuf,
     pub name: Option<String>,
     pub subject: Subject,
+    /// What the subject's presses are on, if the file says (a trial may say otherwise).
+    pub apparatus: Option<Apparatus>,
 }
 
 /// Parses a subject from the text of `file` (named in errors), and checks it
@@ -94,10 +99,16 @@ pub fn parse_subject(file: &Path, text: &str) -> Result<LoadedSubject, InputErro
     subject
         .check()
         .map_err(|e| InputError::new(file, e.problem()).at_key(e.key()))?;
+    let apparatus = parsed
+        .apparatus
+        .as_deref()
+        .map(|name| crate::apparatus::parse(file, name).map_err(|e| e.at_key("apparatus")))
+        .transpose()?;
     Ok(LoadedSubject {
         file: file.to_path_buf(),
         name: parsed.name,
         subject,
+        apparatus,
     })
 }
 
@@ -125,6 +136,21 @@ mod tests {
         assert_eq!(
             parse("mass_kg = 70").unwrap().subject.table.name,
             "dempster"
+        );
+    }
+
+    #[test]
+    fn the_apparatus_is_read_and_an_unknown_one_named_with_the_allowed() {
+        assert_eq!(parse("mass_kg = 70").unwrap().apparatus, None);
+        assert_eq!(
+            parse("mass_kg = 70\napparatus = \"floor\"")
+                .unwrap()
+                .apparatus,
+            Some(Apparatus::Floor)
+        );
+        assert_eq!(
+            message("mass_kg = 70\napparatus = \"rings\""),
+            "s.toml: key 'apparatus': unknown apparatus 'rings' (known: parallel-bars, floor)"
         );
     }
 

@@ -34,6 +34,8 @@ pub struct SummaryContext {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[allow(non_snake_case)]
 pub struct Summary {
+    /// What the hands were on: `parallel-bars` (the paper's) or `floor`.
+    pub apparatus: String,
     pub balance: Balance,
     pub body_mass_kg: f64,
     /// Null without filtering.
@@ -442,6 +444,7 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Summary {
     let mut warnings = ctx.input_warnings.clone();
     warnings.extend(a.warnings.iter().cloned());
     Summary {
+        apparatus: a.apparatus.name().to_string(),
         balance: Balance {
             max_wrist_correction_deg: deg(max_correction),
             mean_cm_x_ghjf_to_fp_m: mean_cm_x(a.phases.ghjf, a.phases.fp.map(|fp| fp + 1)),

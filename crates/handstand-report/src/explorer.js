@@ -54,16 +54,23 @@
     return [lo - pad, hi + pad];
   }
 
+  // Round ticks: the largest step of 1, 2, 2.5 or 5 times a power of ten that puts at least
+  // four on the axis (as the report's figures, svg.rs).
   function ticks(lo, hi) {
-    var raw = (hi - lo) / 4, mag = Math.pow(10, Math.floor(Math.log10(raw)));
-    var step = [1, 2, 5, 10].map(function (m) { return m * mag; })
-      .find(function (s) { return s >= raw; });
+    var mag = Math.pow(10, Math.floor(Math.log10(hi - lo)));
+    var count = function (s) { return Math.floor(hi / s + 1e-9) - Math.ceil(lo / s - 1e-9) + 1; };
+    var step = [1, 0.5, 0.25, 0.2, 0.1, 0.05, 0.025, 0.02, 0.01].map(function (m) { return m * mag; })
+      .find(function (s) { return count(s) >= 4; }) || 0.01 * mag;
     var out = [];
-    for (var v = Math.ceil(lo / step) * step; v <= hi + 1e-9; v += step) out.push(v);
-    return { values: out, decimals: step >= 1 ? 0 : Math.ceil(-Math.log10(step)) };
+    for (var k = Math.ceil(lo / step - 1e-9); k * step <= hi + 1e-9; k++) out.push(k * step);
+    var decimals = 0;
+    while (decimals < 6 && Math.abs(step * Math.pow(10, decimals) - Math.round(step * Math.pow(10, decimals))) > 1e-6) decimals++;
+    return { values: out, decimals: decimals };
   }
 
-  var PW = 320, PH = 150, ML = 46, MR = 26, MT = 22, MB = 30;
+  // A plot's box: the title, then the GHJF label above the frame (where no curve is), the
+  // curves' names in the right margin. Text is 14-15 px of a 340 px box shown 300-360 px wide.
+  var PW = 340, PH = 240, ML = 52, MR = 34, MT = 46, MB = 40, NAME_GAP = 16;
 
   // One plot against time from IP: `lines` = [{key, name}] drawn for film and simulation.
   function plot(parent, title, unit, press, lines, tmax) {
@@ -77,16 +84,16 @@
     var yr = range(all);
     var sx = function (t) { return ML + t / tmax * (PW - ML - MR); };
     var sy = function (v) { return MT + (1 - (v - yr[0]) / (yr[1] - yr[0])) * (PH - MT - MB); };
-    el("svg:text", { x: ML, y: 14, class: "ex-title" }, svg).textContent = title + " (" + unit + ")";
+    el("svg:text", { x: 4, y: 16, class: "ex-title" }, svg).textContent = title + " (" + unit + ")";
     var yt = ticks(yr[0], yr[1]);
     yt.values.forEach(function (v) {
       el("svg:line", { x1: ML, x2: PW - MR, y1: sy(v), y2: sy(v), stroke: "#e3e3e3" }, svg);
-      el("svg:text", { x: ML - 4, y: sy(v) + 3, "text-anchor": "end", class: "ex-tick" }, svg)
+      el("svg:text", { x: ML - 6, y: sy(v) + 5, "text-anchor": "end", class: "ex-tick" }, svg)
         .textContent = fmt(v, yt.decimals);
     });
     var xt = ticks(0, tmax);
     xt.values.forEach(function (v) {
-      el("svg:text", { x: sx(v), y: PH - MB + 12, "text-anchor": "middle", class: "ex-tick" }, svg)
+      el("svg:text", { x: sx(v), y: PH - MB + 16, "text-anchor": "middle", class: "ex-tick" }, svg)
         .textContent = fmt(v, xt.decimals);
     });
     el("svg:text", { x: (ML + PW - MR) / 2, y: PH - 4, "text-anchor": "middle", class: "ex-tick" }, svg)
@@ -94,7 +101,8 @@
     el("svg:rect", { x: ML, y: MT, width: PW - ML - MR, height: PH - MT - MB, fill: "none", stroke: "#333" }, svg);
     var g = press.film.ghjf;
     el("svg:line", { x1: sx(g), x2: sx(g), y1: MT, y2: PH - MB, stroke: "#777", "stroke-dasharray": "3 3" }, svg);
-    el("svg:text", { x: sx(g) + 2, y: MT + 9, class: "ex-tick" }, svg).textContent = "GHJF";
+    el("svg:text", { x: Math.max(ML + 20, Math.min(sx(g), PW - 20)), y: MT - 8, "text-anchor": "middle", class: "ex-tick" }, svg)
+      .textContent = "GHJF";
     var dots = [], ends = [];
     lines.forEach(function (l) {
       kinds.forEach(function (k) {
@@ -112,14 +120,15 @@
       });
       if (lines.length > 1) {
         var s = press.film;
-        ends.push({ name: l.name, x: sx(s.t[s.t.length - 1]) + 3, y: sy(s[l.key][s.t.length - 1]) + 3 });
+        ends.push({ name: l.name, y: sy(s[l.key][s.t.length - 1]) + 5 });
       }
     });
-    // Name each curve at its end, moving names apart where the curves end together.
+    // Name each curve in the right margin level with the film's end, moving names apart
+    // (a line of text each) where the curves end together.
     ends.sort(function (a, b) { return a.y - b.y; });
     ends.forEach(function (e, i) {
-      if (i > 0) e.y = Math.max(e.y, ends[i - 1].y + 9);
-      el("svg:text", { x: e.x, y: e.y, class: "ex-tick" }, svg).textContent = e.name;
+      if (i > 0) e.y = Math.max(e.y, ends[i - 1].y + NAME_GAP);
+      el("svg:text", { x: PW - MR + 5, y: e.y, class: "ex-tick" }, svg).textContent = e.name;
     });
     var cursor = el("svg:line", { y1: MT, y2: PH - MB, stroke: "#000", "stroke-width": 1, class: "ex-cursor" }, svg);
     return function (t) {
@@ -145,7 +154,13 @@
     var m = 0.25, w = xr[1] - xr[0] + 2 * m, h = yr[1] - yr[0] + 2 * m;
     var svg = el("svg:svg", { viewBox: [xr[0] - m, -(yr[1] + m), w, h].map(function (v) { return v.toFixed(3); }).join(" "),
       class: "ex-stick", role: "img", "aria-label": "stick figure of " + press.label }, parent);
-    el("svg:line", { x1: xr[0] - m, x2: xr[1] + m, y1: 0, y2: 0, stroke: "#333", "stroke-width": 0.04, "stroke-linecap": "round" }, svg);
+    // What the hands are on: a parallel bar's rail in cross-section under the wrist (the legs
+    // may pass below it), or the floor's line (explorer.rs gives the press's apparatus).
+    if (press.apparatus === "floor") {
+      el("svg:line", { x1: xr[0] - m, x2: xr[1] + m, y1: 0, y2: 0, stroke: "#333", "stroke-width": 0.03 }, svg);
+    } else {
+      el("svg:circle", { cx: 0, cy: 0.06, r: 0.025, fill: "#666" }, svg);
+    }
     var parts = {};
     [["simulation", 0.022, data.dash.simulation], ["film", 0.035, data.dash.film]].forEach(function (k) {
       var dash = k[2] ? k[2].split(" ").map(function (v) { return (v / 100).toFixed(3); }).join(" ") : "";
@@ -212,7 +227,8 @@
       var fig = el("div", { class: "ex-fig" }, top);
       updaters.push(stick(fig, p));
       var legend = el("p", { class: "ex-legend" }, fig);
-      legend.textContent = (p.synthetic ? "SYNTHETIC press. " : "") + "Film solid, simulation dashed; hands on the floor.";
+      legend.textContent = (p.synthetic ? "SYNTHETIC press. " : "") + "Film solid, simulation dashed; " +
+        (p.apparatus === "floor" ? "hands on the floor (line)." : "hands on a parallel bar (grey: the rail in cross-section).");
       var side = el("div", { class: "ex-side" }, top);
       var controls = el("div", { class: "ex-controls" }, side);
       button = el("button", { type: "button" }, controls);
@@ -232,10 +248,10 @@
         tr.insertCell(); tr.insertCell();
       });
       var plots = el("div", { class: "ex-plots" }, body);
-      updaters.push(plot(plots, row("T").label, row("T").unit, p, [{ key: "T", name: "T" }], state.tmax));
+      updaters.push(plot(plots, "shoulder torque", row("T").unit, p, [{ key: "T", name: "T" }], state.tmax));
       updaters.push(plot(plots, "joint angles", "deg", p,
         [{ key: "S", name: "S" }, { key: "H", name: "H" }, { key: "W", name: "\u03b81" }], state.tmax));
-      updaters.push(plot(plots, row("cmx").label, row("cmx").unit, p, [{ key: "cmx", name: "x" }], state.tmax));
+      updaters.push(plot(plots, "CM x from the wrist", row("cmx").unit, p, [{ key: "cmx", name: "x" }], state.tmax));
       show(0);
     }
 

@@ -210,11 +210,12 @@ pub fn data_json(presses: &[StudiedPress]) -> String {
         .map(|p| {
             let l = look(presses, p);
             format!(
-                "{{\"id\":{},\"label\":{},\"synthetic\":{},\"completed\":{},\"color\":{},\"shape\":{},\"film\":{},\"simulation\":{}}}",
+                "{{\"id\":{},\"label\":{},\"synthetic\":{},\"completed\":{},\"apparatus\":{},\"color\":{},\"shape\":{},\"film\":{},\"simulation\":{}}}",
                 json_string(&p.id),
                 json_string(&p.label),
                 p.synthetic,
                 p.study.completed,
+                json_string(p.study.film.apparatus.name()),
                 json_string(l.color),
                 json_string(shape(l.shape)),
                 series_json(&p.study.film),
@@ -243,7 +244,7 @@ pub fn section(presses: &[StudiedPress]) -> String {
         ""
     };
     format!(
-        "<h2 id=\"explore\">Explore each press</h2><p class=\"small\">Pick a press in each panel to put two side by side. Play or drag the slider: the stick figure (film solid, simulation dashed, hands on the floor) moves, a cursor follows it on the curves of that press, and the readout gives the values at that moment.{synthetic}</p><noscript><p class=\"note\">The explorer needs JavaScript. Figures 2 to 8 and the tables above show the same data.</p></noscript><div class=\"explorer\" data-explorer=\"1\"></div><script type=\"application/json\" id=\"explorer-data\">{}</script><script>{SCRIPT}</script>",
+        "<h2 id=\"explore\">Explore each press</h2><p class=\"small\">Pick a press in each panel to put two side by side. Play or drag the slider: the stick figure (film solid, simulation dashed, the hands on a parallel bar's rail or on the floor, as the press declares) moves, a cursor follows it on the curves of that press, and the readout gives the values at that moment.{synthetic}</p><noscript><p class=\"note\">The explorer needs JavaScript. Figures 2 to 8 and the tables above show the same data.</p></noscript><div class=\"explorer\" data-explorer=\"1\"></div><script type=\"application/json\" id=\"explorer-data\">{}</script><script>{SCRIPT}</script>",
         data_json(presses)
     )
 }

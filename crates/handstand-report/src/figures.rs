@@ -2,7 +2,7 @@
 
 use crate::style::{look, look_at, Kind, Look, Segment};
 use crate::svg::{
-    BandArea, Figure, LegendItem, LinePanel, Marker, Panel, Series, Stick, StickPanel, Stroke,
+    BandArea, Figure, LegendItem, LinePanel, Marker, Panel, Series, Stick, StickPanel,
 };
 use crate::{press, StudiedPress};
 use handstand::analysis::{Analysis, Frame};
@@ -113,11 +113,17 @@ pub fn least_piked(presses: &[StudiedPress]) -> Vec<&StudiedPress> {
 
 /// The stick figures of a press from IP to FP, every `step_s` and at IP, GHJF and FP,
 /// spread left to right by `SPREAD_M_PER_S` of time from IP so that they do not overlap.
-/// The key frames are heavier and, when `labelled`, named.
-fn sequence(a: &Analysis, look: Look, kind: Kind, step_s: f64, labelled: bool) -> Vec<Stick> {
+/// The key frames are heavier and named; FP, where the press stopped short of the handstand
+/// (`completed` false), says so.
+fn sequence(a: &Analysis, look: Look, kind: Kind, step_s: f64, completed: bool) -> Vec<Stick> {
     let ph = press(a);
     let t0 = a.frames[ph.ip].time_s;
-    let keys = [(ph.ip, "IP"), (ph.ghjf, "GHJF"), (ph.fp, "FP")];
+    let fp = if completed {
+        "FP"
+    } else {
+        "FP, short of handstand"
+    };
+    let keys = [(ph.ip, "IP"), (ph.ghjf, "GHJF"), (ph.fp, fp)];
     let near_key = |t: f64| {
         keys.iter()
             .any(|(k, _)| (a.frames[*k].time_s - t).abs() < 0.45 * step_s)
@@ -146,7 +152,7 @@ fn sequence(a: &Analysis, look: Look, kind: Kind, step_s: f64, labelled: bool) -
             stroke: kind.stroke(),
             width: if key.is_some() { 3.0 } else { 1.4 },
             head: true,
-            label: key.filter(|_| labelled).map(str::to_string),
+            label: key.map(str::to_string),
         });
     }
     out
@@ -155,41 +161,45 @@ fn sequence(a: &Analysis, look: Look, kind: Kind, step_s: f64, labelled: bool) -
 /// How far apart Figure 2 spreads the stick figures: metres of page per second of press.
 const SPREAD_M_PER_S: f64 = 2.2;
 
+/// One press's sequence (film, or a simulation), on the apparatus of its film.
+fn sequence_panel(title: String, p: &StudiedPress, look: Look, kind: Kind) -> Panel {
+    let (a, completed, name) = match kind {
+        Kind::Film => (&p.study.film, p.study.completed, "film"),
+        _ => (&p.study.simulation, true, "simulation"),
+    };
+    let stroke = kind.stroke();
+    Panel::Sticks(StickPanel {
+        title,
+        sticks: sequence(a, look, kind, 0.4, completed),
+        legend: vec![
+            LegendItem::line(format!("{name}, every 0.4 s"), look.color, stroke, 1.4),
+            LegendItem::line(format!("{name} at IP, GHJF, FP"), look.color, stroke, 3.0),
+        ],
+        wide: true,
+        apparatus: p.study.film.apparatus,
+    })
+}
+
 fn fig2(presses: &[StudiedPress]) -> Figure {
-    let panels: Vec<Panel> = presses
-        .iter()
-        .map(|p| {
-            let l = look(presses, p);
-            let mut s = sequence(&p.study.film, l, Kind::Film, 0.4, true);
-            let mut legend = vec![
-                LegendItem::line("film, every 0.4 s", l.color, Stroke::Solid, 1.4),
-                LegendItem::line("film at IP, GHJF, FP", l.color, Stroke::Solid, 3.0),
-            ];
-            if !p.study.completed {
-                s.extend(
-                    sequence(&p.study.simulation, l, Kind::Simulation, 0.4, false)
-                        .into_iter()
-                        .map(|k| Stick { width: 1.2, ..k }),
-                );
-                legend.push(LegendItem::line(
-                    "simulation",
-                    l.color,
-                    Kind::Simulation.stroke(),
-                    1.2,
-                ));
-            }
-            Panel::Sticks(StickPanel {
-                title: p.label.clone(),
-                sticks: s,
-                legend,
-                wide: true,
-            })
-        })
-        .collect();
+    let mut panels = Vec::new();
+    for p in presses {
+        let l = look(presses, p);
+        panels.push(sequence_panel(p.label.clone(), p, l, Kind::Film));
+        // A press that stopped short gets its simulation to the handstand in a panel of its
+        // own: drawn over the film, the two tangle.
+        if !p.study.completed {
+            panels.push(sequence_panel(
+                format!("{}: simulation to the handstand", p.label),
+                p,
+                l,
+                Kind::Simulation,
+            ));
+        }
+    }
     Figure::new(
         "fig2",
         "Figure 2. Stick-figure sequences, IP to GHJF to FP",
-        format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press; the hands on the floor. Broken lines: simulated body configuration of a press that did not complete.{}", synthetic_note(presses)),
+        format!("Wrist, shoulder, hip and ankle (and a drawn head) from IP to FP, every 0.4 s and at IP, GHJF and FP (heavy, labelled), spread left to right by {SPREAD_M_PER_S} m per second of press. The hands on the parallel bars (grey: a rail's cross-section under each wrist; the legs may pass below the hands) or on the floor (a line at the hands), as the trial or subject file declares (apparatus, default the paper's bars). A press that did not complete is followed by its simulation to the handstand (dashed).{}", synthetic_note(presses)),
         panels,
         1,
     )
@@ -436,6 +446,48 @@ fn fig6(presses: &[StudiedPress]) -> Figure {
     )
 }
 
+/// The joints of Figure 6b: (name, index into `Frame::loads`).
+const JOINTS: [(&str, usize); 3] = [("wrist", 0), ("shoulder", 1), ("hip", 2)];
+
+/// Wrist, shoulder and hip torque per kilogram of body mass, one panel per joint on one
+/// scale, the film of every press: what the shoulder's percentage of the planche leaves out.
+fn fig6b(presses: &[StudiedPress]) -> Figure {
+    let panels = JOINTS
+        .iter()
+        .map(|&(joint, i)| {
+            Panel::Lines(LinePanel {
+                title: format!("{joint} torque"),
+                x_label: SHOULDER_AXIS.into(),
+                y_label: "joint torque (N m/kg)".into(),
+                x_range: SHOULDER_RANGE,
+                series: presses
+                    .iter()
+                    .map(|p| {
+                        let mass = p.study.film.model.total_mass_kg();
+                        curve(
+                            p.label.clone(),
+                            &p.study.film,
+                            Against::Shoulder,
+                            look(presses, p),
+                            Kind::Film,
+                            move |f| f.loads[i].torque_nm / mass,
+                        )
+                    })
+                    .collect(),
+                reference_y: vec![0.0],
+                ..Default::default()
+            })
+        })
+        .collect();
+    Figure::new(
+        "fig6b",
+        "Figure 6b. Wrist, shoulder and hip torques per kilogram",
+        format!("Net joint torque on the distal segment (wrist on the arms, shoulder on the trunk, hip on the legs; counterclockwise positive, so the shoulder's flexor effort is negative here and positive in Figure 6) divided by body mass, from film, IP to FP, on one scale for the three joints; a ring marks each press's GHJF. The columns T_wrist_Nm, T_shoulder_Nm and T_hip_Nm of timeseries.csv.{}", synthetic_note(presses)),
+        panels,
+        3,
+    )
+}
+
 fn fig7(presses: &[StudiedPress]) -> Figure {
     let panels: Vec<Panel> = least_piked(presses)
         .into_iter()
@@ -500,6 +552,7 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, Figure)> {
         ("fig4_center_of_mass.svg".into(), fig4(presses)),
         ("fig5_balance_wrist_angle.svg".into(), fig5(presses)),
         ("fig6_shoulder_torque.svg".into(), fig6(presses)),
+        ("fig6b_joint_torques.svg".into(), fig6b(presses)),
         ("fig7_hip_variants.svg".into(), fig7(presses)),
     ];
     if let Some(f) = fig8(presses) {

@@ -52,6 +52,24 @@ fn methods(presses: &[StudiedPress], run: &RunInfo) -> String {
 
 const STYLE: &str = include_str!("report.css");
 
+/// Opens the box a wide table scrolls in, after a line (shown on a phone only) saying that
+/// it scrolls: a table cut off at the screen's edge looks complete.
+pub(crate) const SCROLL_BOX: &str =
+    "<p class=\"scroll-hint\">Wide table: swipe it sideways for every column.</p><div class=\"scroll\">";
+
+/// What the brackets of a table's cells are, when the study computed them.
+fn band_caption(rows: &[TableRow], presses: &[StudiedPress]) -> String {
+    let draws = presses
+        .iter()
+        .find_map(|p| p.film_bands.as_ref().map(|u| u.draws));
+    match draws {
+        Some(draws) if rows.iter().any(|r| r.intervals.iter().any(Option::is_some)) => format!(
+            " Brackets [p05, p95]: the film value's 5th and 95th percentiles over {draws} draws of digitizing noise, segment parameters and table, cutoff and segment lengths (handstand analyze --uncertainty)."
+        ),
+        _ => String::new(),
+    }
+}
+
 fn paper_table(
     out: &mut String,
     caption: &str,
@@ -59,7 +77,12 @@ fn paper_table(
     presses: &[StudiedPress],
     digits: usize,
 ) {
-    let _ = write!(out, "<div class=\"scroll\"><table><caption class=\"small\">{}</caption><tr><th class=\"l\"></th><th class=\"l\">unit</th>", escape(caption));
+    let _ = write!(
+        out,
+        "{SCROLL_BOX}<table><caption class=\"small\">{}{}</caption><tr><th class=\"l\"></th><th class=\"l\">unit</th>",
+        escape(caption),
+        escape(&band_caption(rows, presses))
+    );
     for p in presses {
         let _ = write!(out, "<th>{}</th>", escape(&p.label));
     }
@@ -115,7 +138,7 @@ pub fn report(
     let mut out = String::with_capacity(1 << 20);
     let synthetic = presses.iter().any(|p| p.synthetic);
     let _ = write!(out, "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>handstand study: press handstand biomechanics</title><style>{STYLE}</style></head><body>");
-    out.push_str("<h1>Press handstand study</h1><nav class=\"small\"><a href=\"#findings\">Findings</a> &middot; <a href=\"#table2\">Tables</a> &middot; <a href=\"#figures\">Figures</a> &middot; <a href=\"#explore\">Explore each press</a> &middot; <a href=\"#questions\">Open questions</a> &middot; <a href=\"#methods\">Methods</a></nav>");
+    out.push_str("<h1>Press handstand study</h1><nav class=\"small\"><a href=\"#findings\">Findings</a> &middot; <a href=\"#tables\">Tables</a> &middot; <a href=\"#figures\">Figures</a> &middot; <a href=\"#explore\">Explore each press</a> &middot; <a href=\"#questions\">Open questions</a> &middot; <a href=\"#methods\">Methods</a></nav>");
     let _ = write!(out, "<p class=\"small\">handstand {} &middot; the model of Prassas (1988), <i>Biomechanical Model of the Press Handstand in Gymnastics</i>, Int. J. Sport Biomech. 4:326-341 &middot; {} press(es) &middot; computed in {:.0} ms</p>", run.version, presses.len(), run.elapsed_ms);
     if synthetic {
         let ids: Vec<&str> = presses
@@ -146,7 +169,7 @@ pub fn report(
     };
     let _ = write!(out, "<p>Each press is analysed as the paper analyses its films (filtered coordinates, Newton-Euler inverse dynamics of a three-link chain pinned at the wrist, shoulder torque as a percentage of the planche torque, the centre of mass relative to the wrist, the phases IP, GHJF and FP), then simulated as smoothly as possible through the same body configurations with the same timing, or for the built-in examples the paper's simulation timing (constant trunk and leg angular velocity within each phase, wrist angle solved to keep the CM exactly above the wrist){variants}.</p>");
 
-    let _ = write!(out, "<h2 id=\"findings\">Findings of the paper, checked</h2><p>{}.</p><div class=\"scroll\"><table class=\"findings\"><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th><th class=\"l\">where it comes from</th><th class=\"l\">reproduced when</th></tr>", escape(&crate::findings::headline(findings)));
+    let _ = write!(out, "<h2 id=\"findings\">Findings of the paper, checked</h2><p>{}.</p><div class=\"scroll\"><table class=\"findings cards\"><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th><th class=\"l\">where it comes from</th><th class=\"l\">reproduced when</th></tr>", escape(&crate::findings::headline(findings)));
     for f in findings {
         let (class, word) = if f.reproduced {
             ("yes", "yes")
@@ -157,6 +180,8 @@ pub fn report(
     }
     out.push_str("</table></div>");
 
+    out.push_str("<h2 id=\"tables\">Table 1. Selected parameters</h2>");
+    paper_table(&mut out, "Joint angles (JA) in degrees; CM position: degrees from the right horizontal, counterclockwise (90 = above the wrist). Film (simulation).", table1, presses, 1);
     out.push_str("<h2 id=\"table2\">Table 2. Temporal results</h2>");
     paper_table(
         &mut out,
@@ -165,8 +190,6 @@ pub fn report(
         presses,
         2,
     );
-    out.push_str("<h2>Table 1. Selected parameters</h2>");
-    paper_table(&mut out, "Joint angles (JA) in degrees; CM position: degrees from the right horizontal, counterclockwise (90 = above the wrist). Film (simulation).", table1, presses, 1);
 
     out.push_str("<h2 id=\"figures\">Figures</h2><p class=\"small\">One colour and marker per press, one line style per kind of curve, in every figure and the explorer; where a figure shows both segments, the trunk is the heavy line with filled markers and the legs the light line with open markers. A ring marks each curve's GHJF.</p>");
     out.push_str("<ul class=\"key\">");
@@ -206,12 +229,12 @@ pub fn report(
 
     out.push_str(&crate::optimal::section(presses));
 
-    out.push_str("<h2>Each press</h2><div class=\"scroll\"><table><tr><th class=\"l\">press</th><th>mass (kg)</th><th>planche torque (N m)</th><th>peak shoulder film (% planche)</th><th>peak simul</th><th>max |CM x| (cm)</th><th class=\"l\">files</th><th class=\"l\">warnings</th></tr>");
+    out.push_str("<h2>Each press</h2><div class=\"scroll\"><table class=\"cards\"><tr><th class=\"l\">press</th><th>mass (kg)</th><th>planche torque (N m)</th><th>peak shoulder film (% planche)</th><th>peak simul</th><th>max |CM x| (cm)</th><th class=\"l\">files</th><th class=\"l\">warnings</th></tr>");
     for p in presses {
         let (f, s) = (&p.study.film, &p.study.simulation);
         let _ = write!(
             out,
-            "<tr><td class=\"l\">{}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\"><a href=\"{id}/film/summary.json\">film</a>, <a href=\"{id}/simulation/summary.json\">simulation</a> (<code>timeseries.csv</code> beside each)</td><td class=\"l small\">{}</td></tr>",
+            "<tr><td class=\"l claim\">{}{}</td><td data-label=\"mass (kg)\">{}</td><td data-label=\"planche torque (N m)\">{}</td><td data-label=\"peak shoulder film (% planche)\">{}</td><td data-label=\"peak simul\">{}</td><td data-label=\"max |CM x| (cm)\">{}</td><td class=\"l\" data-label=\"files\"><a href=\"{id}/film/summary.json\">film</a>, <a href=\"{id}/simulation/summary.json\">simulation</a> (<code>timeseries.csv</code> beside each)</td><td class=\"l small\" data-label=\"warnings\">{}</td></tr>",
             escape(&p.label),
             if p.synthetic && !p.label.to_ascii_lowercase().contains("synthetic") { " <b>(synthetic)</b>" } else { "" },
             fixed(f.model.total_mass_kg(), 1),

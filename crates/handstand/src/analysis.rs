@@ -251,6 +251,8 @@ pub struct Analysis {
     /// Median digitized link lengths, m (what the model uses unless the subject overrides).
     pub measured_lengths_m: [f64; 3],
     pub warnings: Vec<String>,
+    /// What the hands were on (the paper's parallel bars unless `on_apparatus` says else).
+    pub apparatus: crate::apparatus::Apparatus,
 }
 
 /// Joint angles and CM position at one phase event (a column of the paper's Table 1).
@@ -788,5 +790,6 @@ fn analyze_with(
         timing,
         measured_lengths_m,
         warnings,
+        apparatus: crate::apparatus::Apparatus::default(),
     })
 }

@@ -20,6 +20,7 @@
 //! ```
 
 pub mod analysis;
+pub mod apparatus;
 pub mod balance;
 pub mod center_of_mass;
 pub mod clock;
