@@ -20,6 +20,7 @@ fn study_writes_every_file_it_promises() {
         "fig4_center_of_mass",
         "fig5_balance_wrist_angle",
         "fig6_shoulder_torque",
+        "fig6b_joint_torques",
         "fig7_hip_variants",
         "fig8_failed_press",
         "fig9_optimal_press",
@@ -53,7 +54,7 @@ fn study_writes_every_file_it_promises() {
         }
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.contains("SYNTHETIC DATA") && html.matches("<figure>").count() == 10);
+    assert!(html.contains("SYNTHETIC DATA") && html.matches("<figure>").count() == 11);
     assert!(
         html.contains("The paper's open questions") && html.contains("per 10&deg; more flexion")
     );
