@@ -20,7 +20,14 @@ fn subject5(name: &str, subject_extra: &str, trial_comment: &str) -> (PathBuf, P
 }
 
 fn analyze(t: &Path, s: &Path, out: &Path) -> (std::process::Output, String) {
-    let o = handstand(&["analyze", common::s(t), "--subject", common::s(s), "--out", common::s(out)]);
+    let o = handstand(&[
+        "analyze",
+        common::s(t),
+        "--subject",
+        common::s(s),
+        "--out",
+        common::s(out),
+    ]);
     let printed = format!("{}{}", text(&o).0, text(&o).1);
     (o, printed)
 }
@@ -35,7 +42,10 @@ fn the_paper_bars_are_the_default_and_let_the_legs_pass_below_the_hands() {
     let summary = summary(&dir.join("out/summary.json"));
     assert_eq!(summary.apparatus, "parallel-bars");
     assert!(!printed.contains("below the hands"), "{printed}");
-    assert!(summary.warnings.iter().all(|w| !w.contains("below the hands")));
+    assert!(summary
+        .warnings
+        .iter()
+        .all(|w| !w.contains("below the hands")));
 }
 
 #[test]

@@ -79,6 +79,31 @@ fn the_report_is_self_contained_with_unique_ids_and_an_explorer() {
     // Figure 5's caption says which way round the balance goes (CM behind: required below).
     assert!(text.contains("Required below actual: the CM is behind the wrist"));
 
+    // Table 1 before Table 2, each wide table after its caption and a line saying it scrolls;
+    // without uncertainty draws, no brackets to explain.
+    let (t1, t2) = (
+        text.find("Table 1. Selected parameters").unwrap(),
+        text.find("Table 2. Temporal results").unwrap(),
+    );
+    assert!(t1 < t2, "Table 1 first");
+    assert_eq!(
+        text.matches("<p class=\"scroll-hint\">").count(),
+        text.matches("<div class=\"scroll\"><table>").count()
+    );
+    assert!(!text.contains("Brackets [p05, p95]"));
+    // Figure 2 on the paper's bars: a rail under every drawn wrist; subject 5's simulation in
+    // a panel of its own, its film's last posture named for what it is.
+    let fig2 = &text[text.find("id=\"fig2-p0\"").unwrap()..text.find("id=\"fig3-p0\"").unwrap()];
+    assert_eq!(
+        fig2.matches("<ellipse").count(),
+        fig2.matches("<polyline").count()
+    );
+    assert_eq!(
+        fig2.matches(": simulation to the handstand</text>").count(),
+        1
+    );
+    assert!(fig2.contains(">FP, short of handstand</text>"));
+
     // The explorer's data: both presses, film and simulation, at most 200 samples a series,
     // the joints relative to the wrist.
     let open = "<script type=\"application/json\" id=\"explorer-data\">";
@@ -89,6 +114,7 @@ fn the_report_is_self_contained_with_unique_ids_and_an_explorer() {
     assert_eq!(presses.len(), 2);
     assert_eq!(presses[0]["id"], "subject4");
     assert_eq!(presses[1]["completed"], false, "subject 5 did not complete");
+    assert_eq!(presses[0]["apparatus"], "parallel-bars");
     assert_ne!(presses[0]["color"], presses[1]["color"]);
     for p in presses {
         for kind in ["film", "simulation"] {

@@ -52,10 +52,17 @@ fn methods(presses: &[StudiedPress], run: &RunInfo) -> String {
 
 const STYLE: &str = include_str!("report.css");
 
-/// Opens the box a wide table scrolls in, after a line (shown on a phone only) saying that
-/// it scrolls: a table cut off at the screen's edge looks complete.
-pub(crate) const SCROLL_BOX: &str =
-    "<p class=\"scroll-hint\">Wide table: swipe it sideways for every column.</p><div class=\"scroll\">";
+/// Opens the box a wide table scrolls in, after its caption (HTML; none if empty) and a line
+/// (shown on a phone only) saying that it scrolls: a table cut off at the screen's edge looks
+/// complete. The caption stays outside the box, so it wraps at the screen's width.
+pub(crate) fn wide_table(caption_html: &str) -> String {
+    let caption = if caption_html.is_empty() {
+        String::new()
+    } else {
+        format!("<p class=\"small table-caption\">{caption_html}</p>")
+    };
+    format!("{caption}<p class=\"scroll-hint\">Wide table: swipe it sideways for every column.</p><div class=\"scroll\"><table>")
+}
 
 /// What the brackets of a table's cells are, when the study computed them.
 fn band_caption(rows: &[TableRow], presses: &[StudiedPress]) -> String {
@@ -77,12 +84,11 @@ fn paper_table(
     presses: &[StudiedPress],
     digits: usize,
 ) {
-    let _ = write!(
-        out,
-        "{SCROLL_BOX}<table><caption class=\"small\">{}{}</caption><tr><th class=\"l\"></th><th class=\"l\">unit</th>",
-        escape(caption),
-        escape(&band_caption(rows, presses))
-    );
+    out.push_str(&wide_table(&escape(&format!(
+        "{caption}{}",
+        band_caption(rows, presses)
+    ))));
+    out.push_str("<tr><th class=\"l\"></th><th class=\"l\">unit</th>");
     for p in presses {
         let _ = write!(out, "<th>{}</th>", escape(&p.label));
     }

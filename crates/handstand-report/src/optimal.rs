@@ -154,8 +154,8 @@ pub fn section(presses: &[StudiedPress]) -> String {
     let mut out = String::from("<h2 id=\"questions\">The paper's open questions</h2><p>Prassas asks which coordination of shoulder and hip needs the least shoulder effort, and whether a hip flexion larger than the 5-10&deg; he simulated would reduce the shoulder torque substantially. Each press is optimized: the path of shoulder and hip angles from the film's IP to the handstand in the film's time that needs the least effort J = &int;(T<sub>wrist</sub>&sup2; + T<sub>shoulder</sub>&sup2; + T<sub>hip</sub>&sup2;)/T<sub>planche</sub>&sup2; dt, with the CM held above the wrist, the shoulders never going back, the pike closing then opening, and no deeper pike than the film's (<code>handstand optimize</code>). Model output, not measurements.</p>");
     let done = answered(presses);
     if !done.is_empty() {
-        out.push_str(crate::html::SCROLL_BOX);
-        out.push_str("<table><tr><th class=\"l\">press</th><th>peak film (% planche)</th><th>peak simul</th><th>peak optimal</th><th>impulse film (N m s)</th><th>impulse simul</th><th>impulse optimal</th><th>GHJF share film (%)</th><th>simul</th><th>optimal</th><th>effort J optimal (s)</th></tr>");
+        out.push_str(&crate::html::wide_table(""));
+        out.push_str("<tr><th class=\"l\">press</th><th>peak film (% planche)</th><th>peak simul</th><th>peak optimal</th><th>impulse film (N m s)</th><th>impulse simul</th><th>impulse optimal</th><th>GHJF share film (%)</th><th>simul</th><th>optimal</th><th>effort J optimal (s)</th></tr>");
         for (p, o) in &done {
             let share = |a: &Analysis| a.timing.pct_ip_to_ghjf.unwrap_or(f64::NAN);
             let _ = write!(
@@ -175,8 +175,8 @@ pub fn section(presses: &[StudiedPress]) -> String {
             );
         }
         out.push_str("</table></div>");
-        out.push_str(crate::html::SCROLL_BOX);
-        out.push_str("<table><caption class=\"small\">Peak |shoulder torque| (% of planche) of the effort-optimal press within the hip flexibility limit H_min, and its change per 10&deg; of extra flexion (a negative change: extra flexion lowers the peak).</caption><tr><th class=\"l\">press</th>");
+        out.push_str(&crate::html::wide_table("Peak |shoulder torque| (% of planche) of the effort-optimal press within the hip flexibility limit H_min, and its change per 10&deg; of extra flexion (a negative change: extra flexion lowers the peak)."));
+        out.push_str("<tr><th class=\"l\">press</th>");
         for h in FLEXIBILITY_LIMITS_DEG {
             let _ = write!(out, "<th>H_min {h:.0}&deg;</th>");
         }
