@@ -4,6 +4,7 @@
 //! name = "Subject 1"          # optional label
 //! mass_kg = 68.0              # required
 //! table = "dempster"          # optional: dempster (default), de_leva_male, de_leva_female
+//! apparatus = "floor"         # optional: parallel-bars (default, the paper's) or floor
 //! [trunk]                     # optional, as are [arms] and [legs]; every key optional
 //! length_m = 0.52
 //! mass_kg = 39.0
@@ -12,6 +13,7 @@
 //! ```
 
 use crate::error::InputError;
+use handstand::apparatus::Apparatus;
 use handstand::plausibility::{body_mass_plausible, KG_PER_POUND, PLAUSIBLE_BODY_MASS_KG};
 use handstand::segments::{table_by_name, LinkOverrides, Subject, TABLE_NAMES};
 use serde::Deserialize;
@@ -23,6 +25,7 @@ struct SubjectFile {
     name: Option<String>,
     mass_kg: f64,
     table: Option<String>,
+    apparatus: Option<String>,
     arms: Option<ArmsFile>,
     trunk: Option<TrunkFile>,
     legs: Option<LegsFile>,
@@ -63,6 +66,8 @@ pub struct LoadedSubject {
     pub file: std::path::PathBuf,
     pub name: Option<String>,
     pub subject: Subject,
+    /// What the subject's presses are on, if the file says (a trial may say otherwise).
+    pub apparatus: Option<Apparatus>,
     /// What looks wrong but may be right (a body mass outside the plausible range), each
     /// naming the file and the key.
     pub warnings: Vec<String>,
@@ -120,6 +125,11 @@ pub fn parse_subject(file: &Path, text: &str) -> Result<LoadedSubject, InputErro
     subject
         .check()
         .map_err(|e| InputError::new(file, e.problem()).at_key(e.key()))?;
+    let apparatus = parsed
+        .apparatus
+        .as_deref()
+        .map(|name| crate::apparatus::parse(file, name).map_err(|e| e.at_key("apparatus")))
+        .transpose()?;
     Ok(LoadedSubject {
         file: file.to_path_buf(),
         name: parsed.name,
@@ -127,6 +137,7 @@ pub fn parse_subject(file: &Path, text: &str) -> Result<LoadedSubject, InputErro
             .into_iter()
             .collect(),
         subject,
+        apparatus,
     })
 }
 
@@ -173,6 +184,21 @@ mod tests {
         assert_eq!(
             parse("mass_kg = 70").unwrap().subject.table.name,
             "dempster"
+        );
+    }
+
+    #[test]
+    fn the_apparatus_is_read_and_an_unknown_one_named_with_the_allowed() {
+        assert_eq!(parse("mass_kg = 70").unwrap().apparatus, None);
+        assert_eq!(
+            parse("mass_kg = 70\napparatus = \"floor\"")
+                .unwrap()
+                .apparatus,
+            Some(Apparatus::Floor)
+        );
+        assert_eq!(
+            message("mass_kg = 70\napparatus = \"rings\""),
+            "s.toml: key 'apparatus': unknown apparatus 'rings' (known: parallel-bars, floor)"
         );
     }
 
