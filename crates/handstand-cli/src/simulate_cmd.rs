@@ -277,7 +277,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
                 &subject.subject,
                 &args.input.analysis_options(),
             )
-            .map_err(|e| placed(trial_path, &loaded, &subject, e))?;
+            .map_err(|e| placed(trial_path, &loaded, &subject, e))?
+            .on_apparatus(handstand_io::apparatus::of_trial(trial_path, &subject)?);
             let (plan, _) = plan_like(&film, args.sim_rate).ok_or_else(|| {
                 Failure(format!(
                     "{}: --like needs a whole press: {}",
