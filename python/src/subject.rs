@@ -11,6 +11,9 @@ use std::path::{Path, PathBuf};
 /// The name a subject made from keywords has in messages.
 const KEYWORD_SUBJECT: &str = "handstand.Subject";
 
+/// The name a subject given as a dict has in messages.
+const DICT_SUBJECT: &str = "subject dict";
+
 /// The links of a subject file, in the order of `lengths_m` given as a sequence.
 const LINKS: [&str; 3] = ["arms", "trunk", "legs"];
 
@@ -68,6 +71,55 @@ fn link_lengths(lengths: &Bound<'_, PyAny>) -> PyResult<Vec<(&'static str, f64)>
     Ok(LINKS.into_iter().zip(values).collect())
 }
 
+/// One value of a subject dict as TOML writes it; `key` names it in the error.
+fn toml_value(v: &Bound<'_, PyAny>, key: &str) -> PyResult<String> {
+    // bool before int: Python's True is an int too.
+    if let Ok(b) = v.downcast::<pyo3::types::PyBool>() {
+        return Ok(b.is_true().to_string());
+    }
+    if let Ok(i) = v.extract::<i64>() {
+        return Ok(i.to_string());
+    }
+    if let Ok(f) = v.extract::<f64>() {
+        return Ok(toml_float(f));
+    }
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(toml_string(&s));
+    }
+    Err(HandstandError::new_err(format!(
+        "{DICT_SUBJECT}: key '{key}': give a number or a string, not {}",
+        v.get_type().name()?
+    )))
+}
+
+/// A dict with a subject file's keys (`{"mass_kg": 64.0, "arms": {"length_m": 0.58}}`) as
+/// that file's text: the same reader then checks it, and its errors name the same keys.
+fn toml_of_dict(d: &Bound<'_, PyDict>) -> PyResult<String> {
+    let key_of = |k: &Bound<'_, PyAny>| -> PyResult<String> {
+        k.extract().map_err(|_| {
+            HandstandError::new_err(format!("{DICT_SUBJECT}: keys must be strings, not {k}"))
+        })
+    };
+    let (mut keys, mut tables) = (String::new(), String::new());
+    for (k, v) in d.iter() {
+        let key = key_of(&k)?;
+        if let Ok(table) = v.downcast::<PyDict>() {
+            tables += &format!("[{}]\n", toml_string(&key));
+            for (k, v) in table.iter() {
+                let inner = key_of(&k)?;
+                tables += &format!(
+                    "{} = {}\n",
+                    toml_string(&inner),
+                    toml_value(&v, &format!("{key}.{inner}"))?
+                );
+            }
+        } else {
+            keys += &format!("{} = {}\n", toml_string(&key), toml_value(&v, &key)?);
+        }
+    }
+    Ok(keys + &tables)
+}
+
 impl Subject {
     fn parse(file: &Path, toml: String) -> PyResult<Self> {
         let loaded = parse_subject(file, &toml)
@@ -75,14 +127,18 @@ impl Subject {
         Ok(Subject { loaded, toml })
     }
 
-    /// The subject an argument names: a `Subject`, or the path of a subject file.
+    /// The subject an argument names: a `Subject`, a dict with a subject file's keys, or
+    /// the path of a subject file.
     pub fn from_arg(obj: &Bound<'_, PyAny>) -> PyResult<LoadedSubject> {
         if let Ok(s) = obj.downcast::<Subject>() {
             return Ok(s.get().loaded.clone());
         }
+        if let Ok(d) = obj.downcast::<PyDict>() {
+            return Ok(Self::parse(Path::new(DICT_SUBJECT), toml_of_dict(d)?)?.loaded);
+        }
         let path: PathBuf = obj.extract().map_err(|_| {
             pyo3::exceptions::PyTypeError::new_err(
-                "subject: give a handstand.Subject or the path of a subject file",
+                "subject: give a handstand.Subject, a dict with a subject file's keys or the path of a subject file",
             )
         })?;
         Ok(Self::read(&path)?.loaded)

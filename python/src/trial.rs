@@ -10,7 +10,8 @@ use handstand::analysis::{Trial as ModelTrial, COORDINATE_NAMES};
 use handstand::gaps::DEFAULT_MAX_GAP_FRAMES;
 use handstand::segments::{table_by_name, Subject as ModelSubject};
 use handstand_cli::analyze_cmd::declares_synthetic;
-use handstand_cli::input::{load_trial, InputArgs, UnitArg};
+use handstand_cli::failure::Spelling;
+use handstand_cli::input::{load_trial_spelled, InputArgs, UnitArg};
 use handstand_cli::Failure;
 use handstand_io::formats::markers::MarkerSet;
 use handstand_io::read::{preprocess, FilledRun, Format, LoadedTrial, Location, ReadOptions};
@@ -123,12 +124,8 @@ impl Trial {
         options: &ReadOptions,
     ) -> Result<LoadedTrial, Failure> {
         let set = marker_set(time_s, coordinates, unit);
-        Ok(preprocess(
-            Path::new(ARRAY_TRIAL),
-            Format::Csv,
-            set,
-            options,
-        )?)
+        preprocess(Path::new(ARRAY_TRIAL), Format::Csv, set, options)
+            .map_err(|e| Failure::from_input(e, Spelling::Keywords))
     }
 
     /// Reads `path` with the CLI's reader options; `subject` only matters for
@@ -142,7 +139,7 @@ impl Trial {
     ) -> PyResult<Self> {
         require_exists(path)?;
         let loaded = py
-            .allow_threads(|| load_trial(path, formats, max_gap, subject))
+            .allow_threads(|| load_trial_spelled(path, formats, max_gap, subject, Spelling::Keywords))
             .map_err(handstand_error)?;
         Ok(Trial {
             loaded,

@@ -1,7 +1,7 @@
 //! The command line's options for reading trials, mapped onto `handstand_io::read_trial`
 //! (which does all the reading and preprocessing, the same for every format).
 
-use crate::failure::Failure;
+use crate::failure::{Failure, Spelling};
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
 use handstand_io::formats::keypoints::Person;
@@ -288,8 +288,18 @@ pub fn load_trial(
     max_gap: usize,
     subject: &Subject,
 ) -> Result<LoadedTrial, Failure> {
-    Ok(read_trial(
-        path,
-        &args.read_options(path, subject, max_gap)?,
-    )?)
+    load_trial_spelled(path, args, max_gap, subject, Spelling::Flags)
+}
+
+/// `load_trial`, its hints naming the options as `spelling` does (the Python package's
+/// keywords).
+pub fn load_trial_spelled(
+    path: &Path,
+    args: &InputArgs,
+    max_gap: usize,
+    subject: &Subject,
+    spelling: Spelling,
+) -> Result<LoadedTrial, Failure> {
+    read_trial(path, &args.read_options(path, subject, max_gap)?)
+        .map_err(|e| Failure::from_input(e, spelling))
 }

@@ -10,12 +10,11 @@ use crate::failure::Failure;
 use crate::optimize_cmd::{parse_share, write_press};
 use clap::Args;
 use handstand::analysis::Analysis;
-use handstand::optimal_press::{optimize, GhjfShare, Objective, PressProblem};
-use handstand::strength::{
-    check, utilisation_series, Capacities, Direction, StrengthCheck, Verdict,
-};
+use handstand::optimal_press::GhjfShare;
+use handstand::strength::{utilisation_series, Capacities, Direction, StrengthCheck};
+use handstand::study::{strength_answers, StrengthAnswers, StrengthLimits};
 use handstand_io::capacity_toml::read_capacities;
-use handstand_io::columns::utilisation_column;
+use handstand_io::columns::{utilisation_column, TIME_FROM_IP_COLUMN};
 use handstand_io::subject_toml::read_subject;
 use handstand_io::summary::{
     CapacitySummary, MotionCheck, OptimalCheck, StrengthSummary, SummaryContext,
@@ -44,7 +43,8 @@ pub struct StrengthArgs {
     pub capacity: PathBuf,
 
     /// Time of the best press from the film's IP to the handstand, s (default: the film's, IP
-    /// to FP or to its end).
+    /// to FP or to its end). Every time this command writes counts from the film's IP
+    /// (`time_from_ip_s`); the film's own `time_s` column keeps the file's clock.
     #[arg(long)]
     pub time: Option<f64>,
 
@@ -73,21 +73,25 @@ pub struct StrengthArgs {
     pub quiet: bool,
 }
 
-/// Appends a `<direction>_utilisation` column per joint and direction to a timeseries.csv.
-fn with_utilisation(dir: &Path, a: &Analysis, caps: &Capacities) -> Result<(), Failure> {
+/// Appends to a timeseries.csv the time from the film's start (`t0_s` on `a`'s clock) and a
+/// `<direction>_utilisation` column per joint and direction.
+fn with_utilisation(dir: &Path, a: &Analysis, caps: &Capacities, t0_s: f64) -> Result<(), Failure> {
     let path = dir.join("timeseries.csv");
     let text =
         std::fs::read_to_string(&path).map_err(|e| crate::failure::io_failure(&path, "read", e))?;
     let u = utilisation_series(a, caps);
-    let mut out = String::with_capacity(text.len() + 40 * u.len());
+    let mut out = String::with_capacity(text.len() + 50 * u.len());
     for (k, line) in text.lines().enumerate() {
         out.push_str(line);
         if k == 0 {
+            out.push(',');
+            out.push_str(TIME_FROM_IP_COLUMN);
             for d in Direction::ALL {
                 out.push(',');
                 out.push_str(&utilisation_column(d));
             }
         } else {
+            out.push_str(&format!(",{:.6}", a.frames[k - 1].time_s - t0_s));
             for v in u[k - 1] {
                 out.push_str(&format!(",{v:.6}"));
             }
@@ -97,17 +101,18 @@ fn with_utilisation(dir: &Path, a: &Analysis, caps: &Capacities) -> Result<(), F
     std::fs::write(&path, out).map_err(|e| crate::failure::io_failure(&path, "write", e))
 }
 
-/// A motion's check as summary.json states it.
-fn motion_check(a: &Analysis, c: &StrengthCheck) -> MotionCheck {
+/// A motion's check as summary.json states it, its times from `t0_s` (the film's start on
+/// the film's clock; 0 for the best press, which starts there).
+fn motion_check(a: &Analysis, c: &StrengthCheck, t0_s: f64) -> MotionCheck {
     let f = |k: usize| &a.frames[k];
     MotionCheck {
         first_failure_shoulder_angle_deg: c
             .first_failure
             .map(|k| f(k).shoulder_angle_rad.to_degrees()),
-        first_failure_time_s: c.first_failure.map(|k| f(k).time_s),
+        first_failure_time_from_ip_s: c.first_failure.map(|k| f(k).time_s - t0_s),
         max_direction: c.max_direction.name().to_string(),
         max_shoulder_angle_deg: f(c.max_frame).shoulder_angle_rad.to_degrees(),
-        max_time_s: f(c.max_frame).time_s,
+        max_time_from_ip_s: f(c.max_frame).time_s - t0_s,
         max_utilisation: c.max_utilisation,
     }
 }
@@ -133,49 +138,31 @@ pub fn run(args: &StrengthArgs) -> Result<(), Failure> {
         &subject,
         declares_synthetic(&args.trial),
     );
-    let film_check = check(&film, &caps.capacities);
-
-    // The best press starts where the film's movement does (IP, or its first frame when IP
-    // was not found) and lasts as long (to FP, or to its end), with no deeper pike.
-    let (first, last) = film.movement_range();
-    let mut notes: Vec<String> = Vec::new();
-    if film.phases.ip.is_none() {
-        notes.push(
-            "IP not found: the film is checked, and the best press starts, from its first frame"
-                .into(),
-        );
-    }
-    if film.phases.fp.is_none() {
-        notes.push(
-            "FP not found: the film is checked to its end, and the best press lasts as long".into(),
-        );
-    }
-    let f0 = &film.frames[first];
-    let film_hip_min = film.frames[first..=last]
-        .iter()
-        .map(|f| f.hip_angle_rad)
-        .fold(f64::INFINITY, f64::min);
-    let mut pb = PressProblem::new(
-        film.model,
-        args.time.unwrap_or(film.frames[last].time_s - f0.time_s),
-        (f0.shoulder_angle_rad, f0.hip_angle_rad),
-        args.hip_min.map_or(film_hip_min, f64::to_radians),
-        args.ghjf_share,
-    );
-    pb.objective = Objective::Utilisation(Box::new(caps.capacities.clone()));
+    let limits = StrengthLimits {
+        time_s: args.time,
+        hip_min_rad: args.hip_min.map(f64::to_radians),
+        ghjf_share: args.ghjf_share,
+    };
     let started = Instant::now();
-    let press = optimize(&pb).map_err(|e| Failure(format!("cannot optimize the press: {e}")))?;
+    let answers = strength_answers(
+        &film,
+        &subject.subject,
+        &caps.capacities,
+        &limits,
+        args.rate,
+    )
+    .map_err(|e| Failure(format!("cannot find the best press: {e}")))?;
     let solve_s = started.elapsed().as_secs_f64();
-    let optimal = press
-        .analyze(&subject.subject, args.rate)
-        .map_err(|e| Failure(format!("cannot analyse the best press: {e}")))?;
-    let optimal_check = check(&optimal, &caps.capacities);
-    let verdict = Verdict::of(film_check.max_utilisation, optimal_check.max_utilisation);
 
     let staged = crate::staging::stage(&args.out)?;
     let dir = staged.dir();
     write_outputs(&dir.join("film"), &film, &film_ctx)?;
-    with_utilisation(&dir.join("film"), &film, &caps.capacities)?;
+    with_utilisation(
+        &dir.join("film"),
+        &film,
+        &caps.capacities,
+        answers.film_start_s,
+    )?;
     let optimal_ctx = SummaryContext {
         input: format!("best press like {}", film_ctx.input),
         subject_name: subject.name.clone(),
@@ -184,56 +171,50 @@ pub fn run(args: &StrengthArgs) -> Result<(), Failure> {
     };
     write_press(
         &dir.join("optimal"),
-        &pb,
-        &press,
-        &optimal,
+        &answers.problem,
+        &answers.press,
+        &answers.best,
         &optimal_ctx,
         solve_s,
         Some(&args.trial),
     )?;
-    with_utilisation(&dir.join("optimal"), &optimal, &caps.capacities)?;
+    with_utilisation(&dir.join("optimal"), &answers.best, &caps.capacities, 0.0)?;
     let summary = StrengthSummary {
         capacity: CapacitySummary {
             file: args.capacity.display().to_string(),
             source: caps.source.clone(),
         },
-        film: motion_check(&film, &film_check),
-        notes: notes.clone(),
+        film: motion_check(&film, &answers.film, answers.film_start_s),
+        notes: answers.notes.clone(),
         optimal: OptimalCheck {
-            converged: press.solver.converged,
-            check: motion_check(&optimal, &optimal_check),
-            ghjf_share: press.ghjf_share,
-            hip_min_deg: pb.hip_min_rad.to_degrees(),
-            time_s: pb.time_s,
+            converged: answers.press.solver.converged,
+            check: motion_check(&answers.best, &answers.best_check, 0.0),
+            ghjf_share: answers.press.ghjf_share,
+            hip_min_deg: answers.problem.hip_min_rad.to_degrees(),
+            time_s: answers.problem.time_s,
         },
         synthetic: film_ctx.synthetic,
         trial: args.trial.display().to_string(),
-        verdict: verdict.name().to_string(),
+        verdict: answers.verdict.name().to_string(),
     };
     write_summary(&dir.join("summary.json"), &summary)?;
     staged.commit()?;
     if !args.quiet {
-        print_report(args, &film, &film_check, &optimal_check, verdict, &notes);
+        print_report(args, &film, &answers);
     }
     Ok(())
 }
 
-fn print_report(
-    args: &StrengthArgs,
-    film: &Analysis,
-    fc: &StrengthCheck,
-    oc: &StrengthCheck,
-    verdict: Verdict,
-    notes: &[String],
-) {
+fn print_report(args: &StrengthArgs, film: &Analysis, answers: &StrengthAnswers) {
     println!(
         "{}  strength check  [model output, not a measurement]",
         args.trial.display()
     );
+    let (fc, oc) = (&answers.film, &answers.best_check);
     let failure = match fc.first_failure {
         Some(k) => format!(
-            "; exceeds capacity first at {:.2} s, shoulder angle {:.0} deg",
-            film.frames[k].time_s,
+            "; exceeds capacity first at {:.2} s from IP, shoulder angle {:.0} deg",
+            answers.film_time_s(film, k),
             film.frames[k].shoulder_angle_rad.to_degrees()
         ),
         None => String::new(),
@@ -248,8 +229,8 @@ fn print_report(
         oc.max_utilisation,
         oc.max_direction.name()
     );
-    println!("  verdict       {}", verdict.name());
-    for n in notes {
+    println!("  verdict       {}", answers.verdict.name());
+    for n in &answers.notes {
         println!("  note: {n}");
     }
     println!(

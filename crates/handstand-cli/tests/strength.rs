@@ -37,21 +37,44 @@ fn subject5_with_the_example_capacity_is_coordination() {
     assert_eq!(s.verdict, "coordination");
     let (film, best) = (s.film.max_utilisation, s.optimal.check.max_utilisation);
     assert!(film > 1.0 && best < 1.0, "film {film}, best {best}");
-    let t = s.film.first_failure_time_s.unwrap();
+    // The study's answer for subject 5 is this one (`handstand::study::strength_answers`).
+    assert!((best - 0.5729).abs() < 5e-4, "best {best}");
+    assert!((film - 1.1305).abs() < 5e-4, "film {film}");
+    let t = s.film.first_failure_time_from_ip_s.unwrap();
     let a = s.film.first_failure_shoulder_angle_deg.unwrap();
-    assert_eq!(s.optimal.check.first_failure_time_s, None);
+    assert_eq!(s.optimal.check.first_failure_time_from_ip_s, None);
     assert!(s.optimal.converged);
-    // The first failure is a frame of the film whose utilisation exceeds 1, and none before.
+    // The first failure is a frame of the film whose utilisation exceeds 1, and none before;
+    // its time counts from the film's IP (0.4375 s on the file's clock), as `time_from_ip_s`
+    // gives it beside the file's own `time_s`.
     let film_dir = out.join("film");
-    let time = column(&film_dir, "time_s");
+    let time = column(&film_dir, "time_from_ip_s");
+    let clock = column(&film_dir, "time_s");
+    assert!(time
+        .iter()
+        .zip(&clock)
+        .all(|(t, c)| (c - t - 0.4375).abs() < 1e-6));
     let sf = column(&film_dir, "shoulder_flexion_utilisation");
-    let k = time.iter().position(|&x| (x - t).abs() < 1e-9).unwrap();
+    let k = time.iter().position(|&x| (x - t).abs() < 1e-6).unwrap();
+    assert!((t - 1.78125).abs() < 1e-9, "{t}");
     assert!(
         sf[k] > 1.0 && sf[..k].iter().all(|&u| u <= 1.0),
         "{}",
         sf[k]
     );
     assert!((column(&film_dir, "shoulder_angle_deg")[k] - a).abs() < 1e-6);
+    assert!(
+        stdout.contains("exceeds capacity first at 1.78 s from IP"),
+        "{stdout}"
+    );
+    // The best press starts at the film's IP: its two time columns are one.
+    let best_dir = out.join("optimal");
+    assert_eq!(
+        column(&best_dir, "time_from_ip_s"),
+        column(&best_dir, "time_s")
+    );
+    let peak_at = s.optimal.check.max_time_from_ip_s;
+    assert!(peak_at > 0.0 && peak_at < s.optimal.time_s, "{peak_at}");
     // Both folders hold analyze's outputs; optimal/ also optimize's keys.
     for sub in ["film", "optimal"] {
         assert!(out.join(sub).join("timeseries.csv").is_file());
@@ -123,7 +146,7 @@ fn verdicts_on_constructed_capacities() {
     );
     let s = strength_summary(&out.join("summary.json"));
     assert_eq!(s.verdict, "feasible");
-    assert_eq!(s.film.first_failure_time_s, None);
+    assert_eq!(s.film.first_failure_time_from_ip_s, None);
     assert_eq!(s.film.first_failure_shoulder_angle_deg, None);
     let film10 = s.film.max_utilisation;
     assert!(film10 > 0.08 && film10 < 0.13, "{film10}");
@@ -137,7 +160,7 @@ fn verdicts_on_constructed_capacities() {
     // The film's utilisation scales exactly as 1 / capacity.
     assert!((s.film.max_utilisation * 0.3 - film10 * 10.0).abs() < 1e-9 * film10);
     assert!(s.optimal.check.max_utilisation > 1.0);
-    assert!(s.optimal.check.first_failure_time_s.is_some());
+    assert!(s.optimal.check.first_failure_time_from_ip_s.is_some());
 }
 
 #[test]

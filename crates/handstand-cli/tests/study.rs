@@ -64,6 +64,26 @@ fn study_writes_every_file_it_promises() {
             && html.contains("Verdict: <b>coordination</b>"),
         "subject 5's verdict"
     );
+    // The same question `handstand strength` asks (strength.rs pins its 0.57 and 1.13), its
+    // times from IP.
+    assert!(
+        html.contains("the film needs up to 1.13 times its capacity")
+            && html.contains("first beyond capacity at 1.78 s from IP")
+            && html.contains("in its time needs 0.57"),
+        "subject 5's strength answer"
+    );
+    // Every finding applies (one press failed, the others completed): none is n/a, and
+    // each press is named in the findings as in the tables.
+    assert!(
+        stdout.contains("of 10 findings reproduced") && !stdout.contains("[n/a]"),
+        "{stdout}"
+    );
+    assert!(
+        html.contains("Subject 2 (synthetic) 33.")
+            && html.contains("Subject 5 (synthetic) largest torque after GHJF")
+            && !html.contains("subject5 largest"),
+        "findings name the presses as the tables do"
+    );
     assert_eq!(
         html.matches("http://").count(),
         html.matches("http://www.w3.org/2000/svg").count(),
@@ -148,6 +168,117 @@ fn study_tables_match_the_summaries_they_come_from() {
         assert_eq!(cells[lo2].parse::<f64>().ok(), total.p05);
         assert_eq!(cells[hi2].parse::<f64>().ok(), total.p95);
         assert!(total.p05 < total.p95, "subject{n}: {total:?}");
+    }
+}
+
+/// examples/subject1.csv with its coordinates in centimetres, its comments kept.
+fn subject1_in_cm(dir: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(example("subject1.csv")).unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.starts_with('#') || line.starts_with("time") {
+            out.push_str(line);
+        } else {
+            let cells: Vec<String> = line
+                .split(',')
+                .enumerate()
+                .map(|(i, c)| match i {
+                    0 => c.to_string(),
+                    _ => format!("{:.3}", 100.0 * c.parse::<f64>().unwrap()),
+                })
+                .collect();
+            out.push_str(&cells.join(","));
+        }
+        out.push('\n');
+    }
+    let path = dir.join("press_cm.csv");
+    std::fs::write(&path, out).unwrap();
+    path
+}
+
+#[test]
+fn a_study_of_ones_own_press_takes_its_reader_options() {
+    // A press in centimetres among a command given --units mm: the press's units=cm wins,
+    // and the film is the one analyze finds in metres.
+    let dir = scratch("study_own_press");
+    let (cm, subject) = (subject1_in_cm(&dir), example("subject1.toml"));
+    let out = dir.join("out");
+    let press = format!("{},{},units=cm", s(&cm), s(&subject));
+    let stdout = ok(&[
+        "study",
+        "--press",
+        &press,
+        "--units",
+        "mm",
+        "--uncertainty",
+        "0",
+        "--hip-reduction",
+        "5",
+        "--out",
+        s(&out),
+    ]);
+    let film = summary(&out.join("press_cm/film/summary.json"));
+    let metres = dir.join("metres");
+    ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "--subject",
+        s(&subject),
+        "--out",
+        s(&metres),
+        "--quiet",
+    ]);
+    let analyzed = summary(&metres.join("summary.json"));
+    assert!(
+        (film.peak_shoulder_torque_Nm - analyzed.peak_shoulder_torque_Nm).abs() < 0.01,
+        "{} vs {}",
+        film.peak_shoulder_torque_Nm,
+        analyzed.peak_shoulder_torque_Nm
+    );
+    // Named by its subject (the file says it is synthetic) in the text table and findings.
+    assert!(stdout.contains("\n  subject1 (synthetic)  "), "{stdout}");
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("subject1 (synthetic) 37.0 %"),
+        "findings name the press"
+    );
+    // No press failed and no bands were drawn: those two findings are n/a, not "no", and
+    // the headline counts the eight others.
+    assert!(
+        stdout.contains("of 8 applicable findings reproduced; of them")
+            && stdout.contains("; 2 n/a\n"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("    [n/a] In the failed press")
+            && stdout.contains("    [n/a] The effect of a 5 or 10 degree"),
+        "{stdout}"
+    );
+    assert_eq!(stdout.matches("[n/a]").count(), 2, "{stdout}");
+    assert!(
+        html.contains("<td class=\"na\" data-label=\"reproduced\">n/a</td>")
+            && html.contains("no press in this study failed to reach the handstand"),
+        "the report's n/a"
+    );
+}
+
+#[test]
+fn bad_press_options_name_the_argument_and_the_key() {
+    let dir = scratch("study_bad_press");
+    let out = dir.join("out");
+    let (trial, subject) = (example("subject1.csv"), example("subject1.toml"));
+    for (options, want) in [
+        ("unit=cm", "unknown key 'unit'"),
+        ("units=inch", "key 'units': invalid value 'inch'"),
+        ("fps=32", "--fps"),
+    ] {
+        let press = format!("{},{},{options}", s(&trial), s(&subject));
+        let msg = fails(&["study", "--press", &press, "--out", s(&out)]);
+        assert!(msg.contains(want), "{options}: {msg}");
+        if !options.starts_with("fps") {
+            assert!(msg.contains(&format!("--press '{press}'")), "{msg}");
+        }
+        assert!(!out.exists());
     }
 }
 

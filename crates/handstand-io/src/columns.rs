@@ -322,6 +322,10 @@ pub fn band_columns(series: &str) -> [String; 2] {
     [format!("{series}_p05"), format!("{series}_p95")]
 }
 
+/// `strength`'s column of each frame's time from the film's IP (its first frame where IP was
+/// not found), the one time base of its film and its best press (which starts there).
+pub const TIME_FROM_IP_COLUMN: &str = "time_from_ip_s";
+
 /// The utilisation column of `strength` for one joint and direction.
 pub fn utilisation_column(d: Direction) -> String {
     format!("{}_utilisation", d.name())
@@ -356,6 +360,9 @@ pub fn markdown() -> String {
         ));
     }
     out.push_str("\n`strength` appends to `film/timeseries.csv` and `optimal/timeseries.csv`:\n\n| column | unit | meaning |\n|---|---|---|\n");
+    out.push_str(&format!(
+        "| `{TIME_FROM_IP_COLUMN}` | s | time from the film's IP (its first frame where IP was not found), where the best press starts: the one time base of both files and of `summary.json` (`time_s` is the file's clock in `film/`) |\n"
+    ));
     for d in Direction::ALL {
         out.push_str(&format!(
             "| `{}` | 1 | {} demand over capacity at this frame's angle and speed (`handstand::strength`); above 1 it exceeds the capacity |\n",

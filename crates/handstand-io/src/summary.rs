@@ -660,10 +660,12 @@ pub struct CapacitySummary {
 pub struct MotionCheck {
     /// Null when the motion stays within capacity throughout.
     pub first_failure_shoulder_angle_deg: Option<f64>,
-    pub first_failure_time_s: Option<f64>,
+    /// From the film's IP (its first frame where IP was not found), where the best press
+    /// starts: one time base for the film and the best press.
+    pub first_failure_time_from_ip_s: Option<f64>,
     pub max_direction: String,
     pub max_shoulder_angle_deg: f64,
-    pub max_time_s: f64,
+    pub max_time_from_ip_s: f64,
     pub max_utilisation: f64,
 }
 

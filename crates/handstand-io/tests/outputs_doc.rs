@@ -222,10 +222,10 @@ fn every_key_of_summary_json_is_documented_and_every_documented_key_is_written()
 fn every_key_of_strengths_summary_json_is_documented() {
     let check = MotionCheck {
         first_failure_shoulder_angle_deg: Some(71.1),
-        first_failure_time_s: Some(1.375),
+        first_failure_time_from_ip_s: Some(1.375),
         max_direction: "shoulder_flexion".into(),
         max_shoulder_angle_deg: 118.8,
-        max_time_s: 2.34,
+        max_time_from_ip_s: 2.34,
         max_utilisation: 1.1,
     };
     let s = StrengthSummary {

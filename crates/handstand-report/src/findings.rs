@@ -31,21 +31,77 @@ impl fmt::Display for Origin {
     }
 }
 
+/// Whether a study reproduces a finding.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    Reproduced,
+    NotReproduced,
+    /// The study has no press the finding is about (no failed press, no completed one, no
+    /// bands): it neither agrees nor disagrees, and does not count.
+    NotApplicable,
+}
+
+impl Verdict {
+    /// The verdict on the presses a finding is about: reproduced when `holds` for every one
+    /// of them, not applicable when there are none.
+    fn on(presses: &[&StudiedPress], holds: impl Fn(&StudiedPress) -> bool) -> Self {
+        if presses.is_empty() {
+            Verdict::NotApplicable
+        } else if presses.iter().all(|p| holds(p)) {
+            Verdict::Reproduced
+        } else {
+            Verdict::NotReproduced
+        }
+    }
+
+    /// The word of the report's tables: "yes", "no" or "n/a".
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Reproduced => "yes",
+            Verdict::NotReproduced => "no",
+            Verdict::NotApplicable => "n/a",
+        }
+    }
+
+    /// The word padded to one width, for the text table's `[yes]`, `[no ]`, `[n/a]`.
+    pub fn mark(self) -> String {
+        format!("{:<3}", self.word())
+    }
+
+    /// The CSS class of the word in the HTML report.
+    pub fn class(self) -> &'static str {
+        match self {
+            Verdict::Reproduced => "yes",
+            Verdict::NotReproduced => "no",
+            Verdict::NotApplicable => "na",
+        }
+    }
+}
+
 /// A finding of the paper, what this run measured, and whether the model reproduces it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Finding {
     pub claim: &'static str,
     pub measured: String,
-    pub reproduced: bool,
+    pub verdict: Verdict,
     pub origin: Origin,
     /// What counts as reproduced.
     pub tolerance: &'static str,
 }
 
-/// "7 of 10 findings reproduced; 3 of them emerge from the model, 4 are built into the
-/// synthetic presses".
+/// "7 of 10 findings reproduced; of them 3 emerge from the model, 4 are built into the
+/// synthetic presses", or with findings that do not apply "6 of 9 applicable findings
+/// reproduced; of them ...; 1 n/a": a finding that does not apply counts neither way.
 pub fn headline(findings: &[Finding]) -> String {
-    let yes: Vec<&Finding> = findings.iter().filter(|f| f.reproduced).collect();
+    let applicable: Vec<&Finding> = findings
+        .iter()
+        .filter(|f| f.verdict != Verdict::NotApplicable)
+        .collect();
+    let yes: Vec<&Finding> = applicable
+        .iter()
+        .copied()
+        .filter(|f| f.verdict == Verdict::Reproduced)
+        .collect();
     let count = |o: Origin| yes.iter().filter(|f| f.origin == o).count();
     let mut parts = vec![format!("{} emerge from the model", count(Origin::Emerges))];
     for (o, what) in [
@@ -56,23 +112,47 @@ pub fn headline(findings: &[Finding]) -> String {
             parts.push(format!("{} {what}", count(o)));
         }
     }
+    let not_applicable = findings.len() - applicable.len();
     format!(
-        "{} of {} findings reproduced; of them {}",
+        "{} of {} {}findings reproduced; of them {}{}",
         yes.len(),
-        findings.len(),
-        parts.join(", ")
+        applicable.len(),
+        if not_applicable > 0 {
+            "applicable "
+        } else {
+            ""
+        },
+        parts.join(", "),
+        if not_applicable > 0 {
+            format!("; {not_applicable} n/a")
+        } else {
+            String::new()
+        }
     )
 }
 
-fn list(presses: &[&StudiedPress], f: impl Fn(&StudiedPress) -> String) -> String {
+/// What was measured on each press, named as in the tables and figures, or `none` (why the
+/// finding does not apply) when there is no press to measure.
+fn list(presses: &[&StudiedPress], none: &str, f: impl Fn(&StudiedPress) -> String) -> String {
+    if presses.is_empty() {
+        return none.to_string();
+    }
     presses
         .iter()
-        .map(|p| format!("{} {}", p.id, f(p)))
+        .map(|p| format!("{} {}", p.label, f(p)))
         .collect::<Vec<_>>()
         .join("; ")
 }
 
+/// Why a finding does not apply: no press to measure it on.
+const NONE_COMPLETED: &str = "no press in this study reached the handstand";
+const NO_VARIANTS: &str = "no deeper-pike simulation of a completed press in this study";
+const NO_BANDS: &str =
+    "no uncertainty bands in this study (--uncertainty 0) or no deeper-pike simulation";
+const NO_PRESS: &str = "no press in this study";
+
 pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
+    let all: Vec<&StudiedPress> = presses.iter().collect();
     let done: Vec<&StudiedPress> = presses.iter().filter(|p| p.study.completed).collect();
     // The kinematic findings are built into the examples when every press is synthetic.
     let kinematic = if !presses.is_empty() && presses.iter().all(|p| p.synthetic) {
@@ -88,20 +168,19 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
 
     out.push(Finding {
         claim: "The gymnasts who completed the press needed roughly one third of their total time from IP to GHJF (Table 2).",
-        measured: list(&done, |p| {
+        measured: list(&done, NONE_COMPLETED, |p| {
             format!(
                 "{:.1} %",
                 p.study.film.timing.pct_ip_to_ghjf.unwrap_or(f64::NAN)
             )
         }),
-        reproduced: !done.is_empty()
-            && done.iter().all(|p| {
-                p.study
-                    .film
-                    .timing
-                    .pct_ip_to_ghjf
-                    .is_some_and(|s| (25.0..=40.0).contains(&s))
-            }),
+        verdict: Verdict::on(&done, |p| {
+            p.study
+                .film
+                .timing
+                .pct_ip_to_ghjf
+                .is_some_and(|s| (25.0..=40.0).contains(&s))
+        }),
         origin: kinematic,
         tolerance: "every completed film: 25-40 % of the total time before GHJF",
     });
@@ -127,7 +206,7 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
     };
     out.push(Finding {
         claim: "The trunk's angular velocity peaks before GHJF; the legs' peaks in the last third or fourth of the movement and is back to zero by FP (Figure 3).",
-        measured: list(&done, |p| {
+        measured: list(&done, NONE_COMPLETED, |p| {
             let (trunk, ghjf, legs, at_fp) = speeds(p);
             format!(
                 "trunk peak at {:.0} % of the press (GHJF {:.0} %), legs peak at {:.0} %, {:.0} % of it at FP",
@@ -137,11 +216,10 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
                 100.0 * at_fp
             )
         }),
-        reproduced: !done.is_empty()
-            && done.iter().all(|p| {
-                let (trunk, ghjf, legs, at_fp) = speeds(p);
-                trunk < ghjf && legs >= 2.0 / 3.0 && at_fp.abs() < 0.15
-            }),
+        verdict: Verdict::on(&done, |p| {
+            let (trunk, ghjf, legs, at_fp) = speeds(p);
+            trunk < ghjf && legs >= 2.0 / 3.0 && at_fp.abs() < 0.15
+        }),
         origin: kinematic,
         tolerance: "every completed film: trunk peak before GHJF, leg peak after two thirds of IP-FP, leg speed at FP below 15 % of its peak",
     });
@@ -153,11 +231,11 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
     };
     out.push(Finding {
         claim: "The shoulder torque curve is parabolic: it rises fast, peaks before GHJF and falls to about zero at FP.",
-        measured: list(&done, |p| {
+        measured: list(&done, NONE_COMPLETED, |p| {
             let (f, s) = (film(p), sim(p));
             format!("film peak {:.0} % {} GHJF, {:+.0} % at FP; simul peak {:.0} % {} GHJF, {:+.0} % at FP", f.peak_pct_planche, if f.peak_before_ghjf { "before" } else { "after" }, f.torque_at_fp_pct, s.peak_pct_planche, if s.peak_before_ghjf { "before" } else { "after" }, s.torque_at_fp_pct)
         }),
-        reproduced: !done.is_empty() && done.iter().all(|p| shape_ok(&film(p)) && shape_ok(&sim(p))),
+        verdict: Verdict::on(&done, |p| shape_ok(&film(p)) && shape_ok(&sim(p))),
         origin: Origin::Emerges,
         tolerance: "every completed press, film and simulation: a positive peak before GHJF, the torque at FP within 15 % of the peak",
     });
@@ -178,14 +256,14 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
     };
     out.push(Finding {
         claim: "Presses with fewer fluctuations in trunk and leg angular velocity require smoother and at times larger shoulder torques.",
-        measured: list(&done, |p| {
+        measured: list(&done, NONE_COMPLETED, |p| {
             let (f, s) = (film(p), sim(p));
             format!(
                 "angular acceleration RMS {:.2} rad/s² film vs {:.2} simul; torque change RMS {:.0} vs {:.0} %/s; simul exceeds film by up to {:.0} % of planche",
                 f.velocity_fluctuation_rad_s2, s.velocity_fluctuation_rad_s2, f.torque_roughness_pct_s, s.torque_roughness_pct_s, excess(p)
             )
         }),
-        reproduced: !done.is_empty() && done.iter().all(|p| smoother(p) && excess(p) > 1.0),
+        verdict: Verdict::on(&done, |p| smoother(p) && excess(p) > 1.0),
         origin: Origin::Emerges,
         tolerance: "every completed press: the simulation's RMS angular acceleration and RMS torque rate both below the film's, and its torque above the film's by more than 1 % of planche somewhere",
     });
@@ -203,7 +281,7 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
     };
     out.push(Finding {
         claim: "Reducing the hip angle by 5 or 10 degrees does not substantially reduce the shoulder torque.",
-        measured: list(&variants, |p| {
+        measured: list(&variants, NO_VARIANTS, |p| {
             p.study
                 .hip_variants
                 .iter()
@@ -211,7 +289,7 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
                 .collect::<Vec<_>>()
                 .join(", ")
         }),
-        reproduced: !variants.is_empty() && variants.iter().all(|p| small(p)),
+        verdict: Verdict::on(&variants, small),
         origin: Origin::Emerges,
         tolerance: "every variant: peak within 10 % of planche and impulse within 10 % of the simulation's",
     });
@@ -224,52 +302,50 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
         .copied()
         .filter(|p| p.film_bands.is_some())
         .collect();
-    if !banded.is_empty() {
-        let verdicts = |p: &StudiedPress| -> Vec<(f64, f64, f64, f64, f64, bool)> {
-            let u = p.film_bands.as_ref().expect("filtered on bands");
-            let peak = u
-                .peak_pct_planche
-                .band
-                .map_or(f64::NAN, |b| 0.5 * b.width());
-            let impulse = u
-                .shoulder_impulse_nms
-                .band
-                .map_or(f64::NAN, |b| 50.0 * b.width() / b.p50);
-            p.study
-                .hip_variants
+    let verdicts = |p: &StudiedPress| -> Vec<(f64, f64, f64, f64, f64, bool)> {
+        let u = p.film_bands.as_ref().expect("filtered on bands");
+        let peak = u
+            .peak_pct_planche
+            .band
+            .map_or(f64::NAN, |b| 0.5 * b.width());
+        let impulse = u
+            .shoulder_impulse_nms
+            .band
+            .map_or(f64::NAN, |b| 50.0 * b.width() / b.p50);
+        p.study
+            .hip_variants
+            .iter()
+            .map(|v| {
+                let within =
+                    v.peak_change_pct_points.abs() < peak && v.impulse_change_pct.abs() < impulse;
+                (
+                    v.reduction_deg,
+                    v.peak_change_pct_points,
+                    peak,
+                    v.impulse_change_pct,
+                    impulse,
+                    within,
+                )
+            })
+            .collect()
+    };
+    out.push(Finding {
+        claim: "The effect of a 5 or 10 degree smaller hip angle on the shoulder torque is well within experimental error.",
+        measured: list(&banded, NO_BANDS, |p| {
+            verdicts(p)
                 .iter()
-                .map(|v| {
-                    let within = v.peak_change_pct_points.abs() < peak
-                        && v.impulse_change_pct.abs() < impulse;
-                    (
-                        v.reduction_deg,
-                        v.peak_change_pct_points,
-                        peak,
-                        v.impulse_change_pct,
-                        impulse,
-                        within,
-                    )
-                })
-                .collect()
-        };
-        out.push(Finding {
-            claim: "The effect of a 5 or 10 degree smaller hip angle on the shoulder torque is well within experimental error.",
-            measured: list(&banded, |p| {
-                verdicts(p)
-                    .iter()
-                    .map(|(d, dp, hp, di, hi, within)| format!("-{d:.0}°: peak {dp:+.1} vs ±{hp:.1} % of planche, impulse {di:+.1} vs ±{hi:.1} % ({})", if *within { "within" } else { "beyond" }))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            }) + " (± half the film's 90 % band)",
-            reproduced: banded.iter().all(|p| verdicts(p).iter().all(|v| v.5)),
-            origin: Origin::Emerges,
-            tolerance: "every variant: peak and impulse changes smaller than half the film's 90 % band",
-        });
-    }
+                .map(|(d, dp, hp, di, hi, within)| format!("-{d:.0}°: peak {dp:+.1} vs ±{hp:.1} % of planche, impulse {di:+.1} vs ±{hi:.1} % ({})", if *within { "within" } else { "beyond" }))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }) + if banded.is_empty() { "" } else { " (± half the film's 90 % band)" },
+        verdict: Verdict::on(&banded, |p| verdicts(p).iter().all(|v| v.5)),
+        origin: Origin::Emerges,
+        tolerance: "every variant: peak and impulse changes smaller than half the film's 90 % band",
+    });
 
     out.push(Finding {
         claim: "The CM rises continuously from IP to FP.",
-        measured: list(&done, |p| {
+        measured: list(&done, NONE_COMPLETED, |p| {
             let f = film(p);
             format!(
                 "rises {:.0} cm, largest dip {:.1} cm (at shoulder angle {:.0}°)",
@@ -278,32 +354,30 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
                 f.cm_largest_drop_at_shoulder_rad.to_degrees()
             )
         }),
-        reproduced: !done.is_empty()
-            && done
-                .iter()
-                .all(|p| film(p).cm_rise_m > 0.0 && film(p).cm_largest_drop_m < 0.01),
+        verdict: Verdict::on(&done, |p| {
+            film(p).cm_rise_m > 0.0 && film(p).cm_largest_drop_m < 0.01
+        }),
         origin: kinematic,
         tolerance: "every completed film: the CM higher at FP than at IP, never 1 cm below its highest so far",
     });
 
     out.push(Finding {
         claim: "The CM stays within about 5 cm of the vertical through the wrist.",
-        measured: list(&presses.iter().collect::<Vec<_>>(), |p| {
+        measured: list(&all, NO_PRESS, |p| {
             format!("{:.1} cm", 100.0 * film(p).max_cm_horizontal_m)
         }),
-        reproduced: !presses.is_empty()
-            && presses.iter().all(|p| film(p).max_cm_horizontal_m <= 0.05),
+        verdict: Verdict::on(&all, |p| film(p).max_cm_horizontal_m <= 0.05),
         origin: kinematic,
         tolerance: "every film, IP to FP: |CM x| at most 5 cm",
     });
 
     out.push(Finding {
         claim: "Gymnasts lean slightly backward (CM behind the wrist) before GHJF and slightly forward after.",
-        measured: list(&presses.iter().collect::<Vec<_>>(), |p| {
+        measured: list(&all, NO_PRESS, |p| {
             let f = film(p);
             format!("mean CM x {:+.1} cm before, {:+.1} cm after", 100.0 * f.mean_cm_x_before_ghjf_m, 100.0 * f.mean_cm_x_after_ghjf_m)
         }),
-        reproduced: !presses.is_empty() && presses.iter().all(|p| film(p).mean_cm_x_before_ghjf_m < 0.0 && film(p).mean_cm_x_after_ghjf_m > 0.0),
+        verdict: Verdict::on(&all, |p| film(p).mean_cm_x_before_ghjf_m < 0.0 && film(p).mean_cm_x_after_ghjf_m > 0.0),
         origin: kinematic,
         tolerance: "every film: mean CM x negative from IP to GHJF, positive from GHJF to FP",
     });
@@ -317,12 +391,8 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
     };
     out.push(Finding {
         claim: "In the failed press, a rapid, badly timed hip extension after GHJF raises the shoulder torque above what a well-timed press to the handstand needs.",
-        measured: if failed.is_empty() {
-            "no press in this study failed to reach the handstand".into()
-        } else {
-            list(&failed, |p| format!("largest torque after GHJF {:.0} % of planche in the film vs {:.0} % in the completing simulation", after_peak(&p.study.film), after_peak(&p.study.simulation)))
-        },
-        reproduced: !failed.is_empty() && failed.iter().all(|p| after_peak(&p.study.film) > after_peak(&p.study.simulation)),
+        measured: list(&failed, "no press in this study failed to reach the handstand", |p| format!("largest torque after GHJF {:.0} % of planche in the film vs {:.0} % in the completing simulation", after_peak(&p.study.film), after_peak(&p.study.simulation))),
+        verdict: Verdict::on(&failed, |p| after_peak(&p.study.film) > after_peak(&p.study.simulation)),
         origin: Origin::Emerges,
         tolerance: "every press that did not complete: the film's largest torque after GHJF above the completing simulation's",
     });
@@ -333,24 +403,26 @@ pub fn findings(presses: &[StudiedPress]) -> Vec<Finding> {
 mod tests {
     use super::*;
 
-    fn finding(reproduced: bool, origin: Origin) -> Finding {
+    fn finding(verdict: Verdict, origin: Origin) -> Finding {
         Finding {
             claim: "",
             measured: String::new(),
-            reproduced,
+            verdict,
             origin,
             tolerance: "",
         }
     }
 
+    use Verdict::{NotApplicable, NotReproduced, Reproduced};
+
     #[test]
     fn the_headline_counts_what_was_reproduced_by_origin() {
         let f = [
-            finding(true, Origin::Emerges),
-            finding(false, Origin::Emerges),
-            finding(true, Origin::BuiltIn),
-            finding(true, Origin::BuiltIn),
-            finding(false, Origin::BuiltIn),
+            finding(Reproduced, Origin::Emerges),
+            finding(NotReproduced, Origin::Emerges),
+            finding(Reproduced, Origin::BuiltIn),
+            finding(Reproduced, Origin::BuiltIn),
+            finding(NotReproduced, Origin::BuiltIn),
         ];
         assert_eq!(
             headline(&f),
@@ -358,12 +430,40 @@ mod tests {
         );
         // Presses of one's own: nothing is built in, the kinematic findings are measured.
         let own = [
-            finding(true, Origin::Measured),
-            finding(false, Origin::Emerges),
+            finding(Reproduced, Origin::Measured),
+            finding(NotReproduced, Origin::Emerges),
         ];
         assert_eq!(
             headline(&own),
             "1 of 2 findings reproduced; of them 0 emerge from the model, 1 are measured on the presses"
         );
+    }
+
+    #[test]
+    fn a_finding_that_does_not_apply_counts_neither_way() {
+        let f = [
+            finding(Reproduced, Origin::Emerges),
+            finding(NotApplicable, Origin::Emerges),
+            finding(NotReproduced, Origin::Measured),
+            finding(Reproduced, Origin::Measured),
+        ];
+        assert_eq!(
+            headline(&f),
+            "2 of 3 applicable findings reproduced; of them 1 emerge from the model, 1 are measured on the presses; 1 n/a"
+        );
+        assert_eq!(
+            [Reproduced, NotReproduced, NotApplicable].map(Verdict::mark),
+            ["yes", "no ", "n/a"]
+        );
+        assert_eq!(
+            [Reproduced, NotReproduced, NotApplicable].map(Verdict::class),
+            ["yes", "no", "na"]
+        );
+    }
+
+    #[test]
+    fn a_verdict_is_on_the_presses_a_finding_is_about() {
+        assert_eq!(Verdict::on(&[], |_| true), NotApplicable);
+        assert_eq!(Verdict::on(&[], |_| false), NotApplicable);
     }
 }

@@ -148,11 +148,7 @@ pub fn report(
 
     let _ = write!(out, "<h2 id=\"findings\">Findings of the paper, checked</h2><p>{}.</p><div class=\"scroll\"><table class=\"findings\"><tr><th class=\"l\">the paper finds</th><th class=\"l\">this run</th><th>reproduced</th><th class=\"l\">where it comes from</th><th class=\"l\">reproduced when</th></tr>", escape(&crate::findings::headline(findings)));
     for f in findings {
-        let (class, word) = if f.reproduced {
-            ("yes", "yes")
-        } else {
-            ("no", "no")
-        };
+        let (class, word) = (f.verdict.class(), f.verdict.word());
         let _ = write!(out, "<tr><td class=\"l claim\">{}</td><td class=\"l small\" data-label=\"this run\">{}</td><td class=\"{class}\" data-label=\"reproduced\">{word}</td><td class=\"l small\" data-label=\"where it comes from\">{}</td><td class=\"l small\" data-label=\"reproduced when\">{}</td></tr>", escape(f.claim), escape(&crate::format::without_negative_zeros(&f.measured)), f.origin, escape(f.tolerance));
     }
     out.push_str("</table></div>");

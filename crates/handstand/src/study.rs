@@ -2,7 +2,9 @@
 //! simulations with a deeper pike; and the measures by which the paper compares them.
 
 use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions, Trial};
-use crate::optimal_press::{optimize, GhjfShare, Objective, OptimizeError, PressProblem};
+use crate::optimal_press::{
+    optimize, GhjfShare, Objective, OptimalPress, OptimizeError, PressProblem,
+};
 use crate::paper::PaperTiming;
 use crate::phases::Phases;
 use crate::segments::Subject;
@@ -221,14 +223,43 @@ pub fn optimal_answers(film: &Analysis, subject: &Subject) -> Result<OptimalAnsw
     })
 }
 
+/// What the best press of the strength question may do; `None` takes the film's (see
+/// `strength_answers`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrengthLimits {
+    /// Its time from the film's start to the handstand, s.
+    pub time_s: Option<f64>,
+    /// The smallest hip angle it may reach, rad.
+    pub hip_min_rad: Option<f64>,
+    pub ghjf_share: GhjfShare,
+}
+
+impl Default for StrengthLimits {
+    /// The film's time and deepest pike, GHJF when the optimization chooses.
+    fn default() -> Self {
+        StrengthLimits {
+            time_s: None,
+            hip_min_rad: None,
+            ghjf_share: GhjfShare::Free,
+        }
+    }
+}
+
 /// The paper's third open question for one press: did it fail for lack of strength or of
-/// coordination? The film's demand against the capacities, and the press from the film's IP
-/// to the handstand in the film's time (no deeper pike, GHJF at the film's share) that keeps
-/// the largest utilisation smallest.
+/// coordination? The film's demand against the capacities, and the press from the film's
+/// start to the handstand that keeps the largest utilisation smallest. Its times, the
+/// film's checked frames included, count from the film's start (`film_start_s`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct StrengthAnswers {
     pub capacities: Capacities,
     pub film: StrengthCheck,
+    /// The film's frame where the best press starts (and from whose time every time of the
+    /// answer counts): IP, or the first frame where IP was not found.
+    pub film_start: usize,
+    /// The film's time of `film_start`, s on the file's clock.
+    pub film_start_s: f64,
+    pub problem: PressProblem,
+    pub press: OptimalPress,
     pub best: Analysis,
     pub best_check: StrengthCheck,
     pub verdict: Verdict,
@@ -236,38 +267,73 @@ pub struct StrengthAnswers {
     /// `coordination`: from the best press's largest utilisation to the film's (utilisation
     /// scales as one over the capacity, and the best press does not change with the scale).
     pub coordination_scales: (f64, f64),
+    /// What was assumed for a film without IP or FP.
+    pub notes: Vec<String>,
 }
 
-/// Answers the third question for `film` (see `StrengthAnswers`).
+impl StrengthAnswers {
+    /// Time of the film's frame `k` from the film's start, s.
+    pub fn film_time_s(&self, film: &Analysis, k: usize) -> f64 {
+        film.frames[k].time_s - self.film_start_s
+    }
+}
+
+/// Answers the third question for `film` (see `StrengthAnswers`). The best press starts in
+/// the film's posture at its start (IP, or its first frame when IP was not found) and lasts
+/// as long as the film's movement (to FP, or to its end), with no deeper pike than the film's
+/// deepest; `limits` may change these. `handstand strength` and the study ask this one
+/// question, so that both give one answer.
 pub fn strength_answers(
     film: &Analysis,
     subject: &Subject,
     capacities: &Capacities,
-) -> Result<StrengthAnswers, OptimalError> {
-    let p = film
-        .press_phases()
-        .ok_or_else(|| OptimalError::NotAPress(film.phases.not_found.clone()))?;
-    let (ip, ghjf) = (&film.frames[p.ip], &film.frames[p.ghjf]);
-    let time_s = film.frames[p.fp].time_s - ip.time_s;
-    let mut pb = PressProblem::new(
+    limits: &StrengthLimits,
+    rate_hz: f64,
+) -> Result<StrengthAnswers, OptimizeError> {
+    let (first, last) = film.movement_range();
+    let mut notes = Vec::new();
+    if film.phases.ip.is_none() {
+        notes.push(
+            "IP not found: the film is checked, and the best press starts, from its first frame"
+                .to_string(),
+        );
+    }
+    if film.phases.fp.is_none() {
+        notes.push(
+            "FP not found: the film is checked to its end, and the best press lasts as long"
+                .to_string(),
+        );
+    }
+    let start = &film.frames[first];
+    let deepest_pike = film.frames[first..=last]
+        .iter()
+        .map(|f| f.hip_angle_rad)
+        .fold(f64::INFINITY, f64::min);
+    let mut problem = PressProblem::new(
         film.model,
-        time_s,
-        (ip.shoulder_angle_rad, ip.hip_angle_rad),
-        ghjf.hip_angle_rad,
-        GhjfShare::Fixed((ghjf.time_s - ip.time_s) / time_s),
+        limits
+            .time_s
+            .unwrap_or(film.frames[last].time_s - start.time_s),
+        (start.shoulder_angle_rad, start.hip_angle_rad),
+        limits.hip_min_rad.unwrap_or(deepest_pike),
+        limits.ghjf_share,
     );
-    pb.objective = Objective::Utilisation(Box::new(capacities.clone()));
-    let best = optimize(&pb)
-        .and_then(|o| o.analyze(subject, OPTIMAL_RATE_HZ))
-        .map_err(OptimalError::Optimize)?;
+    problem.objective = Objective::Utilisation(Box::new(capacities.clone()));
+    let press = optimize(&problem)?;
+    let best = press.analyze(subject, rate_hz)?;
     let (film_check, best_check) = (check(film, capacities), check(&best, capacities));
     Ok(StrengthAnswers {
         verdict: Verdict::of(film_check.max_utilisation, best_check.max_utilisation),
         coordination_scales: (best_check.max_utilisation, film_check.max_utilisation),
         film: film_check,
+        film_start: first,
+        film_start_s: start.time_s,
+        problem,
+        press,
         best,
         best_check,
         capacities: capacities.clone(),
+        notes,
     })
 }
 
