@@ -35,7 +35,9 @@ __all__ = [
     "Batch",
     "HandstandError",
     "Output",
+    "PathLike",
     "Subject",
+    "SubjectLike",
     "Trial",
     "__version__",
     "analyze",
@@ -48,7 +50,8 @@ __all__ = [
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
-SubjectLike = Union[Subject, PathLike]
+# A subject: a Subject, a dict with a subject file's keys, or the path of a subject file.
+SubjectLike = Union[Subject, Dict[str, Any], PathLike]
 
 # Options naming input files: a missing one is FileNotFoundError before the command runs.
 _PATH_OPTIONS = ("subject", "plan", "like", "capacity")
@@ -137,7 +140,8 @@ def analyze(
     phases.
 
     ``trial`` is a :class:`Trial` or the path of a trial file (then the reader's options of
-    :func:`read_trial` apply too); ``subject`` a :class:`Subject` or the path of a subject
+    :func:`read_trial` apply too); ``subject`` a :class:`Subject`, a dict with a subject
+    file's keys (``{"mass_kg": 64.0, "arms": {"length_m": 0.58}}``) or the path of a subject
     file. Options: ``cutoff`` (Hz, "auto" or "none"), ``facing`` ("auto", "+x", "-x"),
     ``ip_time``, ``ghjf_time``, ``fp_time``, ``phase_threshold``, ``max_gap``, and the
     uncertainty bands: ``uncertainty`` (draws), ``seed``, ``noise_mm``, ``segment_sd``,
@@ -145,7 +149,7 @@ def analyze(
     the OpenSim files); otherwise nothing is written.
     """
     if subject is None:
-        raise TypeError("analyze() needs subject=: a handstand.Subject or a subject file")
+        raise TypeError("analyze() needs subject=: a handstand.Subject, a dict or a subject file")
     _require(subject)
     if isinstance(trial, Trial):
         reader = set(_native.option_names("read_trial")) & set(options)

@@ -19,7 +19,7 @@ from ._handstand import __version__ as __version__
 __all__: List[str]
 
 PathLike = Union[str, os.PathLike[str]]
-SubjectLike = Union[Subject, PathLike]
+SubjectLike = Union[Subject, Dict[str, Any], PathLike]
 
 def read_trial(
     path: PathLike,
@@ -87,7 +87,8 @@ def analyze(
 ) -> Analysis:
     """Analyses a press as ``handstand analyze``: joint forces and torques, balance, phases.
     ``trial``: a Trial or a trial file (then the reader options of ``read_trial`` apply);
-    ``subject``: a Subject or a subject file. ``cutoff``: Hz, "auto" or "none";
+    ``subject``: a Subject, a dict with a subject file's keys (``{"mass_kg": 64.0,
+    "arms": {"length_m": 0.58}}``) or a subject file. ``cutoff``: Hz, "auto" or "none";
     ``facing``: "auto", "+x" or "-x"; ``ip_time``/``ghjf_time``/``fp_time``: events given
     instead of detected; ``uncertainty``: draws for 5-95 % bands (``seed``, ``noise_mm``,
     ``segment_sd``, ``cutoff_sd``). ``out`` also writes the CLI's files (``sto``/``trc``

@@ -74,6 +74,25 @@ def test_keyword_subject_equals_file(cli_analysis):
     assert a.summary == cli_analysis[trial][1]
 
 
+def test_dict_subject_equals_file(cli_analysis):
+    """A dict with the subject file's keys is that subject."""
+    trial = EXAMPLES[0]
+    subject = {
+        "name": "subject1 (synthetic)",
+        "mass_kg": 68.0,
+        "table": "dempster",
+        "arms": {"length_m": 0.60},
+        "trunk": {"length_m": 0.53},
+        "legs": {"length_m": 0.92},
+    }
+    a = handstand.analyze(trial, subject=subject)
+    assert a.summary == cli_analysis[trial][1]
+    assert handstand.read_trial(trial, subject=subject).time_s[-1] == pytest.approx(6.9375)
+    # A different subject gives a different analysis: the dict is read, not ignored.
+    heavier = handstand.analyze(trial, subject={**subject, "mass_kg": 80})
+    assert heavier.summary["planche_torque_Nm"] != a.summary["planche_torque_Nm"]
+
+
 def test_read_trial_round_trip(cli_analysis):
     trial = handstand.read_trial(EXAMPLES[1])
     assert trial.source == EXAMPLES[1]

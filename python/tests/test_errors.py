@@ -54,14 +54,34 @@ def test_bad_option_value_is_the_cli_message(cli, tmp_path):
     assert str(e.value) == "invalid value '-3' for '--cutoff <CUTOFF>': '-3' is not a cutoff: give a positive number of Hz, auto or none"
     with pytest.raises(handstand.HandstandError, match="the frame rate must be a positive number"):
         handstand.read_trial(EXAMPLES[0], fps=-1.0)
-    with pytest.raises(handstand.HandstandError, match="drop --side"):
+    with pytest.raises(handstand.HandstandError, match="drop side="):
         handstand.read_trial(EXAMPLES[0], side="left")
 
 
-def test_wrong_unit_names_the_unit_that_fits():
+def test_wrong_unit_names_the_unit_that_fits(cli, tmp_path):
+    """The hint names the keyword a Python caller gives (units="mm"), where the command
+    line's names its flag (--units mm); the rest of the message is the same."""
     trial = handstand.read_trial(EXAMPLES[0])
-    with pytest.raises(handstand.HandstandError, match="give --units mm"):
+    with pytest.raises(handstand.HandstandError, match='give units="mm"\\)$'):
         handstand.Trial(trial.time_s, trial.coordinates * 1000)
+    mm = tmp_path / "mm.csv"
+    rows = [",".join(f"{v:.3f}" for v in [t, *(1000 * c)]) for t, c in zip(trial.time_s, trial.coordinates)]
+    mm.write_text(HEADER + "\n".join(rows) + "\n")
+    with pytest.raises(handstand.HandstandError) as e:
+        handstand.read_trial(mm)
+    message = cli_message(cli, "analyze", str(mm), "--subject", SUBJECT, "--out", str(tmp_path / "o"))
+    assert message.endswith("(give --units mm)")
+    assert str(e.value) == message.replace("(give --units mm)", '(give units="mm")')
+    assert handstand.read_trial(mm, units="mm").coordinates == pytest.approx(trial.coordinates, abs=1e-6)
+
+
+def test_a_bad_subject_dict_names_the_key():
+    with pytest.raises(handstand.HandstandError, match="subject dict.*key 'mass_kg'"):
+        handstand.analyze(EXAMPLES[0], subject={"mass_kg": "68"})
+    with pytest.raises(handstand.HandstandError, match="subject dict: key 'arms.length_m': give a number or a string, not list"):
+        handstand.analyze(EXAMPLES[0], subject={"mass_kg": 68.0, "arms": {"length_m": [0.6]}})
+    with pytest.raises(handstand.HandstandError, match="subject dict.*'hands'"):
+        handstand.analyze(EXAMPLES[0], subject={"mass_kg": 68.0, "hands": {"length_m": 0.2}})
 
 
 def test_missing_files_are_file_not_found(tmp_path):

@@ -31,3 +31,24 @@ def test_quickstart_prints_the_analysis(tmp_path):
         figure = tmp_path / "shoulder_torque.png"
         assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert f"wrote shoulder_torque.png" in out
+
+
+def extras_needed(code):
+    """The extras of pyproject.toml that a README's Python code needs."""
+    return {extra for extra, used in [("plot", "matplotlib"), ("pandas", ".timeseries")] if used in code}
+
+
+def test_readmes_install_the_extras_their_examples_use():
+    import re
+
+    pyproject = (REPO / "python" / "pyproject.toml").read_text()
+    for readme in [REPO / "python" / "README.md", REPO / "README.md"]:
+        text = readme.read_text()
+        code = "\n".join(re.findall(r"```python\n(.*?)```", text, re.S))
+        installs = [set(m.split(",")) for m in re.findall(r'pip install "\./python\[([a-z,]+)\]"', text)]
+        for extras in installs:
+            for extra in extras:
+                assert re.search(rf"^{extra} = \[", pyproject, re.M), f"{readme.name}: no extra {extra}"
+        needed = extras_needed(code)
+        assert needed, f"{readme.name}: its example uses pandas or matplotlib"
+        assert any(needed <= extras for extras in installs), f"{readme.name}: install {needed}"

@@ -4,6 +4,7 @@ explains every call."""
 import ast
 import inspect
 import pathlib
+import typing
 
 import pytest
 
@@ -35,11 +36,25 @@ def test_typed_package_files_are_installed():
     assert (PACKAGE / "py.typed").exists()
 
 
+def test_all_lists_every_public_name():
+    """``__all__`` names what the module defines or re-exports from the native half, and no
+    more: not the typing helpers or modules it imports."""
+    tree = ast.parse(pathlib.Path(handstand.__file__).read_text())
+    public = {n for n in defined(tree) if not n.startswith("_")}
+    imported = {a.asname or a.name for node in tree.body if isinstance(node, (ast.Import, ast.ImportFrom))
+                and getattr(node, "module", None) != "_handstand" for a in node.names}
+    assert set(handstand.__all__) == (public - imported) | {"__version__"}
+    assert len(handstand.__all__) == len(set(handstand.__all__))
+    for name in handstand.__all__:
+        assert hasattr(handstand, name), name
+
+
 def test_every_public_name_has_a_stub():
     names = defined(stub("__init__.pyi"))
     assert set(handstand.__all__) <= set(names)
     for name in handstand.__all__:
-        if name != "__version__":
+        # The version string and the type aliases (PathLike, SubjectLike) carry no docstring.
+        if name != "__version__" and typing.get_origin(getattr(handstand, name)) is not typing.Union:
             assert getattr(handstand, name).__doc__, name
 
 

@@ -22,16 +22,28 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Args, Debug)]
+#[command(after_help = "Examples:
+  handstand study --out handstand-study
+  handstand study --press anna.c3d,anna.toml,side=left,units=mm \\
+      --press ben.csv,ben.toml,units=cm,fp-time=6.5 --cutoff 3 --out mine
+
+Both presses are filtered at 3 Hz; anna's C3D is read on the left side in mm, ben's CSV in cm
+with FP given at 6.5 s.")]
 pub struct StudyArgs {
     /// Output folder for report.html, table1.csv, table2.csv, figures/ and one folder per press.
     #[arg(long, short, default_value = "handstand-study")]
     pub out: PathBuf,
 
-    /// A press of your own as TRIAL,SUBJECT.toml, the trial in any format analyze reads
-    /// (repeat for several); its simulation takes the film's timing. Without any, the
-    /// five SYNTHETIC example presses built into the program are studied, each simulated in
-    /// the paper's own simulation time (Table 2's parenthesized values).
-    #[arg(long, value_name = "TRIAL.csv,SUBJECT.toml")]
+    /// A press of your own as TRIAL,SUBJECT.toml[,KEY=VALUE...], the trial in any format
+    /// analyze reads (repeat for several); its simulation takes the film's timing. KEYs are
+    /// analyze's reading and analysis flags without the dashes (format, units, fps, markers,
+    /// side, plane, scale, calibrate, calibrate-from-subject=true, trust-invalid=true,
+    /// min-confidence, person, image-size, hampel, max-gap, cutoff, facing, ip-time,
+    /// ghjf-time, fp-time, phase-threshold; `_` for `-` too), for this press over the
+    /// command's flags. The press is named by its subject's `name`, else by the file stem.
+    /// Without any, the five SYNTHETIC example presses built into the program are studied,
+    /// each simulated in the paper's own simulation time (Table 2's parenthesized values).
+    #[arg(long, value_name = "TRIAL,SUBJECT.toml[,KEY=VALUE...]")]
     pub press: Vec<String>,
 
     /// Reductions (degrees) of the hip angle at GHJF for the deeper-pike simulations; a
