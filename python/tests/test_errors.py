@@ -73,6 +73,8 @@ def test_wrong_unit_names_the_unit_that_fits(cli, tmp_path):
     assert message.endswith("(give --units mm)")
     assert str(e.value) == message.replace("(give --units mm)", '(give units="mm")')
     assert handstand.read_trial(mm, units="mm").coordinates == pytest.approx(trial.coordinates, abs=1e-6)
+    with pytest.raises(handstand.HandstandError, match="give only one of scale=, calibrate= and calibrate_from_subject="):
+        handstand.read_trial(mm, units="px", scale=0.001, calibrate_from_subject=True, subject=SUBJECT)
 
 
 def test_a_bad_subject_dict_names_the_key():

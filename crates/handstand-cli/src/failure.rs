@@ -22,6 +22,17 @@ pub enum Spelling {
     Keywords,
 }
 
+impl Spelling {
+    /// How the caller names the option of the command-line flag `flag` (e.g. `max-gap`):
+    /// `--max-gap`, or `max_gap=`.
+    pub fn option(self, flag: &str) -> String {
+        match self {
+            Spelling::Flags => format!("--{flag}"),
+            Spelling::Keywords => format!("{}=", flag.replace('-', "_")),
+        }
+    }
+}
+
 impl Failure {
     /// The reader's message, with the option that would help named as `spelling` names it.
     pub fn from_input(e: handstand_io::InputError, spelling: Spelling) -> Self {
@@ -55,7 +66,7 @@ fn hint(h: Hint, spelling: Spelling) -> String {
     match spelling {
         Spelling::Flags => match h {
             Hint::FrameRate => "give the frame rate with --fps".into(),
-            Hint::Drop(o) => format!("drop --{}", option(o)),
+            Hint::Drop(o) => format!("drop {}", spelling.option(option(o))),
             Hint::Units(Some(Unit::Pixels)) => "give --units px with a calibration: --scale, --calibrate or --calibrate-from-subject".into(),
             Hint::Units(Some(u)) => format!("give --units {}", u.symbol()),
             Hint::Units(None) => "give --units m, cm, mm or px".into(),
@@ -67,7 +78,7 @@ fn hint(h: Hint, spelling: Spelling) -> String {
         },
         Spelling::Keywords => match h {
             Hint::FrameRate => "give the frame rate with fps=".into(),
-            Hint::Drop(o) => format!("drop {}=", option(o).replace('-', "_")),
+            Hint::Drop(o) => format!("drop {}", spelling.option(option(o))),
             Hint::Units(Some(Unit::Pixels)) => "give units=\"px\" with a calibration: scale=, calibrate= or calibrate_from_subject=True".into(),
             Hint::Units(Some(u)) => format!("give units=\"{}\"", u.symbol()),
             Hint::Units(None) => "give units=\"m\", \"cm\", \"mm\" or \"px\"".into(),

@@ -196,7 +196,12 @@ fn parse_image_size(s: &str) -> Result<(f64, f64), String> {
 }
 
 impl InputArgs {
-    fn calibration(&self, file: &Path, subject: &Subject) -> Result<Calibration, Failure> {
+    fn calibration(
+        &self,
+        file: &Path,
+        subject: &Subject,
+        spelling: Spelling,
+    ) -> Result<Calibration, Failure> {
         let chosen = [
             self.scale.is_some(),
             self.calibrate.is_some(),
@@ -206,9 +211,11 @@ impl InputArgs {
         .filter(|b| **b)
         .count();
         if chosen > 1 {
-            return Err(Failure(
-                "give only one of --scale, --calibrate and --calibrate-from-subject".into(),
-            ));
+            let [scale, calibrate, from_subject] =
+                ["scale", "calibrate", "calibrate-from-subject"].map(|f| spelling.option(f));
+            return Err(Failure(format!(
+                "give only one of {scale}, {calibrate} and {from_subject}"
+            )));
         }
         Ok(if let Some(s) = self.scale {
             Calibration::Scale(s)
@@ -223,8 +230,9 @@ impl InputArgs {
             for (o, key) in subject.overrides.iter().zip(["arms", "trunk", "legs"]) {
                 total += o.length_m.ok_or_else(|| {
                     Failure(format!(
-                        "{}: --calibrate-from-subject needs the subject's {key}.length_m",
-                        file.display()
+                        "{}: {} needs the subject's {key}.length_m",
+                        file.display(),
+                        spelling.option("calibrate-from-subject")
                     ))
                 })?;
             }
@@ -234,12 +242,13 @@ impl InputArgs {
         })
     }
 
-    /// The reader's options for `file`.
-    pub fn read_options(
+    /// The reader's options for `file`; `spelling` names the options in errors.
+    fn read_options(
         &self,
         file: &Path,
         subject: &Subject,
         max_gap: usize,
+        spelling: Spelling,
     ) -> Result<ReadOptions, Failure> {
         Ok(ReadOptions {
             format: match self.format {
@@ -270,7 +279,7 @@ impl InputArgs {
                 PlaneArg::Xz => Plane::Xz,
                 PlaneArg::Yz => Plane::Yz,
             }),
-            calibration: self.calibration(file, subject)?,
+            calibration: self.calibration(file, subject, spelling)?,
             trust_invalid: self.trust_invalid,
             min_confidence: self.min_confidence,
             person: self.person,
@@ -300,6 +309,6 @@ pub fn load_trial_spelled(
     subject: &Subject,
     spelling: Spelling,
 ) -> Result<LoadedTrial, Failure> {
-    read_trial(path, &args.read_options(path, subject, max_gap)?)
+    read_trial(path, &args.read_options(path, subject, max_gap, spelling)?)
         .map_err(|e| Failure::from_input(e, spelling))
 }
