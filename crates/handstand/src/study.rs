@@ -528,4 +528,69 @@ mod tests {
                 < 1e-12
         );
     }
+
+    #[test]
+    fn the_strength_question_of_a_film_cut_before_fp_lasts_to_its_end() {
+        // A press cut at 4.5 s (FP at 6.5 s, after 0.5 s still in IP): the best press starts
+        // at the film's IP, lasts to the film's end, pikes no deeper than the film, and the
+        // answer says what it assumed.
+        use crate::strength::{Capacity, JointCapacity};
+        let d = f64::to_radians;
+        let subject = Subject::new(65.0, dempster());
+        let model = subject.body_model([0.6, 0.52, 0.9]).unwrap();
+        let plan = PressPlan::three_postures(
+            (d(10.0), d(90.0)),
+            (d(140.0), d(35.0)),
+            (d(180.0), d(180.0)),
+            6.0,
+            0.37,
+        );
+        let mut trial = synthesize(&model, &plan).unwrap().trial;
+        let keep = trial.time_s.partition_point(|&t| t <= 4.5);
+        trial.time_s.truncate(keep);
+        trial.postures.truncate(keep);
+        let opts = AnalysisOptions {
+            cutoff: crate::analysis::CutoffChoice::None,
+            ..Default::default()
+        };
+        let film = analyze(&trial, &subject, &opts).unwrap();
+        assert!(film.phases.fp.is_none() && film.phases.ip.is_some());
+        let joint = |nm: f64| JointCapacity {
+            flexion: Capacity::constant(nm),
+            extension: Capacity::constant(nm),
+        };
+        let caps = Capacities {
+            shoulder: joint(200.0),
+            hip: joint(300.0),
+        };
+        let limits = StrengthLimits {
+            ghjf_share: GhjfShare::Fixed(0.37),
+            ..Default::default()
+        };
+        let ans = strength_answers(&film, &subject, &caps, &limits, 50.0).unwrap();
+        let ip = film.phases.ip.unwrap();
+        assert_eq!(ans.film_start, ip);
+        assert_eq!(ans.film_start_s, film.frames[ip].time_s);
+        let last = film.frames.last().unwrap();
+        assert!((ans.problem.time_s - (last.time_s - ans.film_start_s)).abs() < 1e-12);
+        let deepest = film.frames[ip..]
+            .iter()
+            .map(|f| f.hip_angle_rad)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(ans.problem.hip_min_rad, deepest);
+        assert_eq!(
+            ans.notes,
+            ["FP not found: the film is checked to its end, and the best press lasts as long"]
+        );
+        // The best press runs on the answer's clock: from 0 at the film's IP to its end.
+        let best_end = ans.best.frames.last().unwrap().time_s;
+        assert!((best_end - ans.problem.time_s).abs() < 0.021, "{best_end}");
+        assert_eq!(ans.film_time_s(&film, ip), 0.0);
+        assert_eq!(
+            ans.coordination_scales,
+            (ans.best_check.max_utilisation, ans.film.max_utilisation)
+        );
+        // The film's check is over its movement, IP to its end.
+        assert!(ans.film.max_frame >= ip);
+    }
 }
