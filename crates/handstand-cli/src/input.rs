@@ -1,7 +1,7 @@
 //! The command line's options for reading trials, mapped onto `handstand_io::read_trial`
 //! (which does all the reading and preprocessing, the same for every format).
 
-use crate::failure::Failure;
+use crate::failure::{Failure, Spelling};
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
 use handstand_io::formats::keypoints::Person;
@@ -139,8 +139,8 @@ pub struct InputArgs {
     /// 3D marker sets: a static trial of the same subject and markers (standing, every marker
     /// seen), TRC or C3D, read with the same options. Its shoulder offset (Rab et al. 2002)
     /// and leg lengths serve every frame of the trial, so an acromion marker hidden during the
-    /// press no longer matters, e.g. --static static.c3d.
-    #[arg(long = "static", value_name = "FILE")]
+    /// press no longer matters, e.g. --static static.c3d (in Python static_trial=).
+    #[arg(long = "static-trial", visible_alias = "static", value_name = "FILE")]
     pub static_trial: Option<std::path::PathBuf>,
 }
 
@@ -230,7 +230,12 @@ fn parse_image_size(s: &str) -> Result<(f64, f64), String> {
 }
 
 impl InputArgs {
-    fn calibration(&self, file: &Path, subject: &Subject) -> Result<Calibration, Failure> {
+    fn calibration(
+        &self,
+        file: &Path,
+        subject: &Subject,
+        spelling: Spelling,
+    ) -> Result<Calibration, Failure> {
         let chosen = [
             self.scale.is_some(),
             self.calibrate.is_some(),
@@ -240,9 +245,11 @@ impl InputArgs {
         .filter(|b| **b)
         .count();
         if chosen > 1 {
-            return Err(Failure(
-                "give only one of --scale, --calibrate and --calibrate-from-subject".into(),
-            ));
+            let [scale, calibrate, from_subject] =
+                ["scale", "calibrate", "calibrate-from-subject"].map(|f| spelling.option(f));
+            return Err(Failure(format!(
+                "give only one of {scale}, {calibrate} and {from_subject}"
+            )));
         }
         Ok(if let Some(s) = self.scale {
             Calibration::Scale(s)
@@ -257,8 +264,9 @@ impl InputArgs {
             for (o, key) in subject.overrides.iter().zip(["arms", "trunk", "legs"]) {
                 total += o.length_m.ok_or_else(|| {
                     Failure(format!(
-                        "{}: --calibrate-from-subject needs the subject's {key}.length_m",
-                        file.display()
+                        "{}: {} needs the subject's {key}.length_m",
+                        file.display(),
+                        spelling.option("calibrate-from-subject")
                     ))
                 })?;
             }
@@ -268,12 +276,13 @@ impl InputArgs {
         })
     }
 
-    /// The reader's options for `file`.
-    pub fn read_options(
+    /// The reader's options for `file`; `spelling` names the options in errors.
+    fn read_options(
         &self,
         file: &Path,
         subject: &Subject,
         max_gap: usize,
+        spelling: Spelling,
     ) -> Result<ReadOptions, Failure> {
         Ok(ReadOptions {
             format: match self.format {
@@ -304,7 +313,7 @@ impl InputArgs {
                 PlaneArg::Xz => Plane::Xz,
                 PlaneArg::Yz => Plane::Yz,
             }),
-            calibration: self.calibration(file, subject)?,
+            calibration: self.calibration(file, subject, spelling)?,
             trust_invalid: self.trust_invalid,
             min_confidence: self.min_confidence,
             person: self.person,
@@ -328,8 +337,18 @@ pub fn load_trial(
     max_gap: usize,
     subject: &Subject,
 ) -> Result<LoadedTrial, Failure> {
-    Ok(read_trial(
-        path,
-        &args.read_options(path, subject, max_gap)?,
-    )?)
+    load_trial_spelled(path, args, max_gap, subject, Spelling::Flags)
+}
+
+/// `load_trial`, its hints naming the options as `spelling` does (the Python package's
+/// keywords).
+pub fn load_trial_spelled(
+    path: &Path,
+    args: &InputArgs,
+    max_gap: usize,
+    subject: &Subject,
+    spelling: Spelling,
+) -> Result<LoadedTrial, Failure> {
+    read_trial(path, &args.read_options(path, subject, max_gap, spelling)?)
+        .map_err(|e| Failure::from_input(e, spelling))
 }
