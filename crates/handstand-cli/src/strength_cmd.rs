@@ -131,7 +131,8 @@ pub fn run(args: &StrengthArgs) -> Result<(), Failure> {
         &subject.subject,
         &args.input.analysis_options(),
     )
-    .map_err(|e| placed(&args.trial, &loaded, &subject, e))?;
+    .map_err(|e| placed(&args.trial, &loaded, &subject, e))?
+    .on_apparatus(handstand_io::apparatus::of_trial(&args.trial, &subject)?);
     let film_ctx = context(
         &args.trial,
         &loaded,

@@ -317,7 +317,7 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
     let studied: Vec<StudiedPress> = sources
         .par_iter()
         .map(|s| {
-            let study = study_press(
+            let mut study = study_press(
                 &s.loaded.trial,
                 &s.subject.subject,
                 &s.opts,
@@ -329,6 +329,10 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
                 handstand::study::StudyError::Film(e) => placed(&s.file, &s.loaded, &s.subject, e),
                 other => Failure(format!("{}: {other}", s.file.display())),
             })?;
+            // A floor press is drawn on the floor and warned about where the legs go below it.
+            study.film = study
+                .film
+                .on_apparatus(handstand_io::apparatus::of_trial(&s.file, &s.subject)?);
             // The open questions, the strength question (the slowest) and the bands are
             // independent: they run side by side.
             let strength = || {
