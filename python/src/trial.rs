@@ -139,7 +139,9 @@ impl Trial {
     ) -> PyResult<Self> {
         require_exists(path)?;
         let loaded = py
-            .allow_threads(|| load_trial_spelled(path, formats, max_gap, subject, Spelling::Keywords))
+            .allow_threads(|| {
+                load_trial_spelled(path, formats, max_gap, subject, Spelling::Keywords)
+            })
             .map_err(handstand_error)?;
         Ok(Trial {
             loaded,

@@ -15,21 +15,6 @@ fn giant() -> Option<PathBuf> {
     shared_data::shared_data("c3d/sample_16/giant.c3d")
 }
 
-/// The example press: time and the four joints, metres.
-fn press() -> (Vec<f64>, Vec<[(f64, f64); 4]>) {
-    let (_, rows) = csv(&example("subject2.csv"));
-    let v: Vec<Vec<f64>> = rows
-        .iter()
-        .map(|r| r.iter().map(|c| c.parse().unwrap()).collect())
-        .collect();
-    (
-        v.iter().map(|r| r[0]).collect(),
-        v.iter()
-            .map(|r| [(r[1], r[2]), (r[3], r[4]), (r[5], r[6]), (r[7], r[8])])
-            .collect(),
-    )
-}
-
 fn summary_of(args: &[&str], name: &str) -> Summary {
     let out = scratch(name);
     let subject = example("subject2.toml");

@@ -25,21 +25,6 @@ fn unit(a: P3) -> P3 {
     scale(a, 1.0 / (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt())
 }
 
-/// subject2's press: time and the four joints, metres, in the sagittal plane.
-fn press() -> (Vec<f64>, Vec<[(f64, f64); 4]>) {
-    let (_, rows) = csv(&example("subject2.csv"));
-    let v: Vec<Vec<f64>> = rows
-        .iter()
-        .map(|r| r.iter().map(|c| c.parse().unwrap()).collect())
-        .collect();
-    (
-        v.iter().map(|r| r[0]).collect(),
-        v.iter()
-            .map(|r| [(r[1], r[2]), (r[3], r[4]), (r[5], r[6]), (r[7], r[8])])
-            .collect(),
-    )
-}
-
 /// Pelvis width and depth of the constructed body, m, and the distance between the acromion
 /// markers.
 const PELVIS_WIDTH_M: f64 = 0.24;

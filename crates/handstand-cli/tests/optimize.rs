@@ -23,6 +23,11 @@ fn body(dir: &Path) -> PathBuf {
 
 /// The docstring case of the baseline, with extra options.
 fn docstring_case(name: &str, extra: &[&str]) -> (PathBuf, String) {
+    case_in_time(name, "5.5", extra)
+}
+
+/// The docstring case in another time from IP to FP, s.
+fn case_in_time(name: &str, time_s: &str, extra: &[&str]) -> (PathBuf, String) {
     let dir = scratch(name);
     let b = body(&dir);
     let out = dir.join("out");
@@ -31,7 +36,7 @@ fn docstring_case(name: &str, extra: &[&str]) -> (PathBuf, String) {
         "--subject",
         s(&b),
         "--time",
-        "5.5",
+        time_s,
         "--ip-shoulder",
         "10",
         "--ip-hip",
@@ -437,25 +442,7 @@ fn impossible_cases_say_why_and_exit_1() {
 
 #[test]
 fn a_press_in_half_a_second_is_solved_and_warned_about() {
-    let dir = scratch("optimize_half_second");
-    let out = dir.join("out");
-    let stdout = ok(&[
-        "optimize",
-        "--subject",
-        s(&body(&dir)),
-        "--time",
-        "0.5",
-        "--ip-shoulder",
-        "10",
-        "--ip-hip",
-        "90",
-        "--hip-min",
-        "35",
-        "--ghjf-share",
-        "0.35",
-        "--out",
-        s(&out),
-    ]);
+    let (out, stdout) = case_in_time("optimize_half_second", "0.5", &[]);
     let want = "--time 0.5 s is outside the 2-12 s a press takes (the paper's films: 3.7-6.0 s); the torques are those of a movement no gymnast makes as a press";
     assert!(stdout.contains(&format!("warning: {want}")), "{stdout}");
     let got = summary(&out.join("summary.json"));

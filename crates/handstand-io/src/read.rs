@@ -413,17 +413,23 @@ fn read_markers(
     }
 }
 
+/// The text of a text file; empty for a folder (OpenPose) or a C3D, which are read as such.
+fn text_of(path: &Path) -> Result<String, InputError> {
+    let binary = path.is_dir()
+        || path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    if binary {
+        Ok(String::new())
+    } else {
+        read_text(path)
+    }
+}
+
 /// Reads a static trial of a 3D marker set (TRC or C3D, the trial's own reading options) and
 /// measures it. A static trial that measures nothing is an error: it was given for a reason.
 fn read_static(path: &Path, o: &ReadOptions) -> Result<StaticMeasures, InputError> {
-    let binary = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
-    let text = if binary {
-        String::new()
-    } else {
-        read_text(path)?
-    };
+    let text = text_of(path)?;
     let format = detect_format(path, &text);
     if !matches!(format, Format::Trc | Format::C3d) {
         return Err(InputError::new(
@@ -446,15 +452,7 @@ fn read_static(path: &Path, o: &ReadOptions) -> Result<StaticMeasures, InputErro
 
 /// Reads a trial in any supported format through the whole preprocessing (module docs).
 pub fn read_trial(path: &Path, o: &ReadOptions) -> Result<LoadedTrial, InputError> {
-    let binary = path.is_dir()
-        || path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
-    let text = if binary {
-        String::new()
-    } else {
-        read_text(path)?
-    };
+    let text = text_of(path)?;
     let format = o.format.unwrap_or_else(|| detect_format(path, &text));
     if let Some(fps) = o.fps.filter(|f| !(f.is_finite() && *f > 0.0)) {
         return Err(InputError::new(

@@ -147,3 +147,19 @@ pub fn strength_example(n: usize, capacity: &Path, out: &Path, extra: &[&str]) -
     args.extend_from_slice(extra);
     ok(&args)
 }
+
+/// subject2's press, the example the readers' tests write in other formats: time and the
+/// four joints (wrist, shoulder, hip, ankle), metres, in the sagittal plane.
+pub fn press() -> (Vec<f64>, Vec<[(f64, f64); 4]>) {
+    let (_, rows) = csv(&example("subject2.csv"));
+    let v: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| r.iter().map(|c| c.parse().unwrap()).collect())
+        .collect();
+    (
+        v.iter().map(|r| r[0]).collect(),
+        v.iter()
+            .map(|r| [(r[1], r[2]), (r[3], r[4]), (r[5], r[6]), (r[7], r[8])])
+            .collect(),
+    )
+}

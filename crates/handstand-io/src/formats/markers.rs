@@ -384,6 +384,22 @@ fn label(set: &MarkerSet, m: usize) -> String {
     set.names[m].join(" / ")
 }
 
+/// `what` names several markers where a joint needs one.
+fn ambiguous(set: &MarkerSet, what: &str, many: &[usize], joint: usize) -> MarkerError {
+    MarkerError {
+        message: format!(
+            "{what} matches {} markers ({}): the {} marker must be named exactly",
+            many.len(),
+            many.iter()
+                .map(|&m| label(set, m))
+                .collect::<Vec<_>>()
+                .join(", "),
+            JOINTS[joint]
+        ),
+        hint: Some(Hint::MarkerName(joint)),
+    }
+}
+
 /// The median over the frames of a distance between two markers, metres (NaN frames skipped).
 fn median_distance(set: &MarkerSet, a: usize, b: usize, metres_per_unit: f64) -> f64 {
     let d: Vec<f64> = (0..set.time_s.len())
@@ -412,22 +428,40 @@ fn find_in(
         match sided_hits(set, def, l, left).as_slice() {
             [] => Ok(None),
             [m] => Ok(Some(*m)),
-            many => Err(MarkerError {
-                message: format!(
-                    "the {} {} of the {} markers matches {} markers ({}): the {} marker must be named exactly",
+            many => Err(ambiguous(
+                set,
+                &format!(
+                    "the {} {} of the {} markers",
                     if left { "left" } else { "right" },
                     JOINTS[joint],
-                    def.name,
-                    many.len(),
-                    many.iter().map(|&m| label(set, m)).collect::<Vec<_>>().join(", "),
-                    JOINTS[joint]
+                    def.name
                 ),
-                hint: Some(Hint::MarkerName(joint)),
-            }),
+                many,
+                joint,
+            )),
         }
     };
     let found = |source: JointSource, how: String, note: Option<String>| {
         Ok(Some(FoundJoint { source, how, note }))
+    };
+    // The midpoint of two markers across a joint, or the one there is, with `alone`'s note.
+    let across = |a: Option<usize>,
+                  b: Option<usize>,
+                  alone: &dyn Fn(&str) -> String|
+     -> Result<Option<FoundJoint>, MarkerError> {
+        match (a, b) {
+            (Some(a), Some(b)) => found(
+                JointSource::Midpoint(a, b),
+                format!("midpoint of {} and {}", label(set, a), label(set, b)),
+                None,
+            ),
+            (Some(m), None) | (None, Some(m)) => found(
+                JointSource::Marker(m),
+                label(set, m),
+                Some(alone(&label(set, m))),
+            ),
+            (None, None) => Ok(None),
+        }
     };
     let mpu = set.metres_per_unit.filter(|_| set.three_d);
     match joint {
@@ -435,21 +469,15 @@ fn find_in(
             if let Some(m) = one(WristJoint, left)? {
                 return found(JointSource::Marker(m), label(set, m), None);
             }
-            match (one(WristA, left)?, one(WristB, left)?) {
-                (Some(a), Some(b)) => found(
-                    JointSource::Midpoint(a, b),
-                    format!("midpoint of {} and {}", label(set, a), label(set, b)),
-                    None,
-                ),
-                (Some(m), None) | (None, Some(m)) => found(
-                    JointSource::Marker(m),
-                    label(set, m),
-                    Some(format!("wrist: one wrist marker ({}) taken as the joint centre; with a second one across the wrist their midpoint would be used", label(set, m))),
-                ),
-                (None, None) => match one(WristMarker, left)? {
-                    Some(m) => found(JointSource::Marker(m), label(set, m), Some(format!("wrist: the wrist marker {} taken as the joint centre (a skin marker, about half the wrist's thickness from it)", label(set, m)))),
-                    None => Ok(None),
-                },
+            let bar = across(one(WristA, left)?, one(WristB, left)?, &|m| {
+                format!("wrist: one wrist marker ({m}) taken as the joint centre; with a second one across the wrist their midpoint would be used")
+            })?;
+            if bar.is_some() {
+                return Ok(bar);
+            }
+            match one(WristMarker, left)? {
+                Some(m) => found(JointSource::Marker(m), label(set, m), Some(format!("wrist: the wrist marker {} taken as the joint centre (a skin marker, about half the wrist's thickness from it)", label(set, m)))),
+                None => Ok(None),
             }
         }
         1 => {
@@ -564,19 +592,13 @@ fn find_in(
             if let Some(m) = one(AnkleJoint, left)? {
                 return found(JointSource::Marker(m), label(set, m), None);
             }
-            match (one(LateralMalleolus, left)?, one(MedialMalleolus, left)?) {
-                (Some(a), Some(b)) => found(
-                    JointSource::Midpoint(a, b),
-                    format!("midpoint of {} and {}", label(set, a), label(set, b)),
-                    None,
-                ),
-                (Some(m), None) | (None, Some(m)) => found(
-                    JointSource::Marker(m),
-                    label(set, m),
-                    Some(format!("ankle: the malleolus marker {} taken as the joint centre (Plug-in Gait puts the centre medial of it by half the ankle width, an offset across the sagittal plane that the projection drops)", label(set, m))),
-                ),
-                (None, None) => Ok(None),
-            }
+            across(
+                one(LateralMalleolus, left)?,
+                one(MedialMalleolus, left)?,
+                &|m| {
+                    format!("ankle: the malleolus marker {m} taken as the joint centre (Plug-in Gait puts the centre medial of it by half the ankle width, an offset across the sagittal plane that the projection drops)")
+                },
+            )
         }
     }
 }
@@ -629,18 +651,7 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<Resolved, Marker
                 ),
                 hint: Some(Hint::MarkerName(joint)),
             }),
-            many => Err(MarkerError {
-                message: format!(
-                    "'{n}' matches {} markers ({}): the {} marker must be named exactly",
-                    many.len(),
-                    many.iter()
-                        .map(|&m| label(set, m))
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                    JOINTS[joint]
-                ),
-                hint: Some(Hint::MarkerName(joint)),
-            }),
+            many => Err(ambiguous(set, &format!("'{n}'"), many, joint)),
         }
     };
     let sides: &[bool] = match opts.side {
