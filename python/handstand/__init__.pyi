@@ -39,6 +39,9 @@ def read_trial(
     person: Optional[Union[int, str]] = None,
     image_size: Optional[Tuple[float, float]] = None,
     hampel: Optional[Tuple[int, float]] = None,
+    hip_centre: Optional[str] = None,
+    shoulder_offset: Optional[float] = None,
+    static_trial: Optional[PathLike] = None,
     max_gap: int = 5,
 ) -> Trial:
     """Reads a trial in any format ``handstand analyze`` reads (handstand CSV, OpenSim TRC,
@@ -48,7 +51,10 @@ def read_trial(
     {"wrist": "LWrist"}; ``side``: right, left or mean; ``plane``: auto, xy, xz, yz;
     ``calibrate``: (X1, Y1, X2, Y2, METRES); ``person``: "auto" or an OpenPose index;
     ``image_size``: (width, height) px for MediaPipe; ``hampel``: (half_window, n_sigmas);
-    ``max_gap``: longest run of missing frames filled. Raises HandstandError with the
+    ``hip_centre``: "harrington" or "davis", the hip centre regression of 3D pelvis markers;
+    ``shoulder_offset``: mm, the shoulder centre below the acromion marker; ``static_trial``:
+    a static TRC/C3D of the same markers that measures both; ``max_gap``: longest run of
+    missing frames filled. Raises HandstandError with the
     file, line and column at fault, FileNotFoundError for a missing file."""
 
 def analyze(
@@ -83,6 +89,9 @@ def analyze(
     person: Optional[Union[int, str]] = None,
     image_size: Optional[Tuple[float, float]] = None,
     hampel: Optional[Tuple[int, float]] = None,
+    hip_centre: Optional[str] = None,
+    shoulder_offset: Optional[float] = None,
+    static_trial: Optional[PathLike] = None,
     max_gap: int = 5,
 ) -> Analysis:
     """Analyses a press as ``handstand analyze``: joint forces and torques, balance, phases.
@@ -143,6 +152,9 @@ def simulate(
     person: Optional[Union[int, str]] = None,
     image_size: Optional[Tuple[float, float]] = None,
     hampel: Optional[Tuple[int, float]] = None,
+    hip_centre: Optional[str] = None,
+    shoulder_offset: Optional[float] = None,
+    static_trial: Optional[PathLike] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand simulate``: a smooth press from a ``plan`` or ``like`` a digitized press,
@@ -183,6 +195,9 @@ def optimize(
     person: Optional[Union[int, str]] = None,
     image_size: Optional[Tuple[float, float]] = None,
     hampel: Optional[Tuple[int, float]] = None,
+    hip_centre: Optional[str] = None,
+    shoulder_offset: Optional[float] = None,
+    static_trial: Optional[PathLike] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand optimize``: the optimal press from an initial position to the handstand
@@ -219,6 +234,9 @@ def strength(
     person: Optional[Union[int, str]] = None,
     image_size: Optional[Tuple[float, float]] = None,
     hampel: Optional[Tuple[int, float]] = None,
+    hip_centre: Optional[str] = None,
+    shoulder_offset: Optional[float] = None,
+    static_trial: Optional[PathLike] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand strength``: a film's joint torques against the gymnast's capacities, and
@@ -253,6 +271,9 @@ def study(
     person: Optional[Union[int, str]] = None,
     image_size: Optional[Tuple[float, float]] = None,
     hampel: Optional[Tuple[int, float]] = None,
+    hip_centre: Optional[str] = None,
+    shoulder_offset: Optional[float] = None,
+    static_trial: Optional[PathLike] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand study``: the paper's whole study (Tables 1 and 2, Figures 2-8, findings,
@@ -305,6 +326,9 @@ def analyze_many(
     person: Optional[Union[int, str]] = None,
     image_size: Optional[Tuple[float, float]] = None,
     hampel: Optional[Tuple[int, float]] = None,
+    hip_centre: Optional[str] = None,
+    shoulder_offset: Optional[float] = None,
+    static_trial: Optional[PathLike] = None,
     max_gap: int = 5,
 ) -> Batch:
     """Analyses many trials as ``handstand analyze`` does with several (folders expanded, a
