@@ -14,7 +14,8 @@ use handstand::uncertainty::{
     assess, NoiseModel, Uncertainty, UncertaintyOptions, DEFAULT_CUTOFF_SD_HZ,
 };
 use handstand_io::output::{write_timeseries_with_bands, TrialRow};
-use handstand_io::read::{count_filled_gaps, LoadedTrial};
+use handstand::plausibility::stature_disagreements;
+use handstand_io::read::{count_filled_gaps, median_link_lengths, LoadedTrial};
 use handstand_io::subject_toml::{read_subject, LoadedSubject};
 use handstand_io::summary::{summary, uncertainty_summary, Summary, SummaryContext};
 use std::fs::File;
@@ -290,6 +291,17 @@ pub fn context(
         .collect();
     let gaps = count_filled_gaps(&loaded.filled);
     let mut input_warnings = subject.warnings.clone();
+    if let Some(h) = subject.stature_m {
+        let digitized = median_link_lengths(&loaded.trial);
+        for (i, expected) in stature_disagreements(h, digitized) {
+            input_warnings.push(format!(
+                "{}: key 'stature_m': {h} m gives {} of about {expected:.2} m (Winter's proportions), the trial's median is {:.2} m: the stature, the trial's scale or its markers are off",
+                subject.file.display(),
+                ["arms", "trunk", "legs"][i],
+                digitized[i]
+            ));
+        }
+    }
     if gaps.gaps > 0 {
         input_warnings.push(format!(
             "{} gap(s) of missing samples, {} frame(s) in all, were filled by interpolation (see filled_gaps, one entry per coordinate)",

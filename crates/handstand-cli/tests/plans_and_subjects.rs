@@ -289,3 +289,40 @@ fn a_body_mass_in_pounds_is_a_warning_naming_the_key() {
     ]);
     assert!(!quiet.contains("mass_kg"), "{quiet}");
 }
+
+#[test]
+fn link_lengths_that_are_not_the_statures_are_a_warning_naming_the_key() {
+    let dir = scratch("subject_stature");
+    let analyse = |stature: &str| {
+        let subject = file(
+            &dir,
+            "subject.toml",
+            &format!("mass_kg = 68\nstature_m = {stature}\n"),
+        );
+        let out = dir.join("out");
+        ok(&[
+            "analyze",
+            s(&example("subject1.csv")),
+            "--subject",
+            s(&subject),
+            "--out",
+            s(&out),
+            "-q",
+        ]);
+        (subject, summary(&out.join("summary.json")).warnings)
+    };
+    // Subject 1's links (0.60, 0.53, 0.92 m) are those of a gymnast of about 1.8 m.
+    let (_, fits) = analyse("1.78");
+    assert!(!fits.iter().any(|w| w.contains("stature_m")), "{fits:?}");
+    let (subject, child) = analyse("1.20");
+    let stature: Vec<&String> = child.iter().filter(|w| w.contains("stature_m")).collect();
+    assert_eq!(stature.len(), 3, "{child:?}");
+    assert!(
+        stature[1].starts_with(&format!(
+            "{}: key 'stature_m': 1.2 m gives trunk of about 0.35 m (Winter's proportions), the trial's median is 0.5",
+            subject.display()
+        )),
+        "{}",
+        stature[1]
+    );
+}

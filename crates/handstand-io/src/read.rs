@@ -646,7 +646,8 @@ pub fn preprocess(
     })
 }
 
-fn median_link_lengths(trial: &Trial) -> [f64; 3] {
+/// The median over the frames of each link's digitized length: arms, trunk, legs.
+pub fn median_link_lengths(trial: &Trial) -> [f64; 3] {
     [0, 1, 2].map(|i| {
         let mut v: Vec<f64> = trial
             .postures

@@ -14,7 +14,9 @@
 
 use crate::error::InputError;
 use handstand::apparatus::Apparatus;
-use handstand::plausibility::{body_mass_plausible, KG_PER_POUND, PLAUSIBLE_BODY_MASS_KG};
+use handstand::plausibility::{
+    body_mass_plausible, KG_PER_POUND, PLAUSIBLE_BODY_MASS_KG, PLAUSIBLE_STATURE_M,
+};
 use handstand::segments::{table_by_name, LinkOverrides, Subject, TABLE_NAMES};
 use serde::Deserialize;
 use std::path::Path;
@@ -24,6 +26,7 @@ use std::path::Path;
 struct SubjectFile {
     name: Option<String>,
     mass_kg: f64,
+    stature_m: Option<f64>,
     table: Option<String>,
     apparatus: Option<String>,
     arms: Option<ArmsFile>,
@@ -68,6 +71,9 @@ pub struct LoadedSubject {
     pub subject: Subject,
     /// What the subject's presses are on, if the file says (a trial may say otherwise).
     pub apparatus: Option<Apparatus>,
+    /// The subject's stature, m, if the file gives it: the trial's link lengths are checked
+    /// against it (the lengths still come from the trial).
+    pub stature_m: Option<f64>,
     /// What looks wrong but may be right (a body mass outside the plausible range), each
     /// naming the file and the key.
     pub warnings: Vec<String>,
@@ -130,9 +136,20 @@ pub fn parse_subject(file: &Path, text: &str) -> Result<LoadedSubject, InputErro
         .as_deref()
         .map(|name| crate::apparatus::parse(file, name).map_err(|e| e.at_key("apparatus")))
         .transpose()?;
+    if let Some(h) = parsed.stature_m {
+        let (lo, hi) = PLAUSIBLE_STATURE_M;
+        if !(lo..=hi).contains(&h) {
+            return Err(InputError::new(
+                file,
+                format!("{h} m is no stature: give metres, {lo} to {hi} (e.g. stature_m = 1.70)"),
+            )
+            .at_key("stature_m"));
+        }
+    }
     Ok(LoadedSubject {
         file: file.to_path_buf(),
         name: parsed.name,
+        stature_m: parsed.stature_m,
         warnings: body_mass_warning(file, subject.mass_kg)
             .into_iter()
             .collect(),
@@ -153,6 +170,16 @@ mod tests {
 
     fn parse(t: &str) -> Result<LoadedSubject, InputError> {
         parse_subject(Path::new("s.toml"), t)
+    }
+
+    #[test]
+    fn a_stature_in_centimetres_is_an_error_naming_the_key() {
+        assert_eq!(parse("mass_kg = 68\nstature_m = 1.7").unwrap().stature_m, Some(1.7));
+        let e = parse("mass_kg = 68\nstature_m = 170").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "s.toml: key 'stature_m': 170 m is no stature: give metres, 0.8 to 2.5 (e.g. stature_m = 1.70)"
+        );
     }
 
     #[test]

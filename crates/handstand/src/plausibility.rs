@@ -155,9 +155,42 @@ pub fn press_time_plausible(time_s: f64) -> bool {
     (PLAUSIBLE_PRESS_TIME_S.0..=PLAUSIBLE_PRESS_TIME_S.1).contains(&time_s)
 }
 
+/// Winter's body-segment proportions (the source of `HUMAN_LINK_LENGTHS_M`): shoulder to
+/// wrist, shoulder to hip (greater trochanter) and hip to ankle as shares of the stature.
+pub const LINK_SHARES_OF_STATURE: [f64; 3] = [0.332, 0.288, 0.491];
+
+/// Beyond this relative difference a digitized link disagrees with the subject's stature:
+/// people differ from Winter's proportions by about a tenth, and markers and a camera's
+/// projection add as much again.
+pub const STATURE_LENGTH_WARNING: f64 = 0.25;
+
+/// Statures, m, a subject file may give: outside, the number is in another unit.
+pub const PLAUSIBLE_STATURE_M: (f64, f64) = (0.8, 2.5);
+
+/// The links (index, length from the stature, m) whose digitized median differs from what
+/// the stature gives by more than `STATURE_LENGTH_WARNING`.
+pub fn stature_disagreements(stature_m: f64, medians_m: [f64; 3]) -> Vec<(usize, f64)> {
+    (0..3)
+        .map(|i| (i, LINK_SHARES_OF_STATURE[i] * stature_m))
+        .filter(|&(i, expected)| (medians_m[i] / expected - 1.0).abs() > STATURE_LENGTH_WARNING)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn links_are_checked_against_the_stature_by_winters_proportions() {
+        // 1.70 m: arms 0.564, trunk 0.490, legs 0.835 m.
+        assert!(stature_disagreements(1.70, [0.60, 0.53, 0.92]).is_empty());
+        let off = stature_disagreements(1.70, [0.60, 0.70, 0.92]);
+        assert_eq!(off.len(), 1);
+        assert_eq!(off[0].0, 1);
+        assert!((off[0].1 - 0.4896).abs() < 1e-9);
+        // A trial scaled in centimetres disagrees everywhere.
+        assert_eq!(stature_disagreements(1.70, [60.0, 53.0, 92.0]).len(), 3);
+    }
 
     #[test]
     fn body_masses_and_press_times_have_closed_ranges() {
