@@ -10,11 +10,11 @@ use handstand::analysis::{
 };
 use handstand::gaps::DEFAULT_MAX_GAP_FRAMES;
 use handstand::phases::PhaseOptions;
+use handstand::plausibility::stature_disagreements;
 use handstand::uncertainty::{
     assess, NoiseModel, Uncertainty, UncertaintyOptions, DEFAULT_CUTOFF_SD_HZ,
 };
 use handstand_io::output::{write_timeseries_with_bands, TrialRow};
-use handstand::plausibility::stature_disagreements;
 use handstand_io::read::{count_filled_gaps, median_link_lengths, LoadedTrial};
 use handstand_io::subject_toml::{read_subject, LoadedSubject};
 use handstand_io::summary::{summary, uncertainty_summary, Summary, SummaryContext};

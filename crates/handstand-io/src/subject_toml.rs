@@ -174,7 +174,10 @@ mod tests {
 
     #[test]
     fn a_stature_in_centimetres_is_an_error_naming_the_key() {
-        assert_eq!(parse("mass_kg = 68\nstature_m = 1.7").unwrap().stature_m, Some(1.7));
+        assert_eq!(
+            parse("mass_kg = 68\nstature_m = 1.7").unwrap().stature_m,
+            Some(1.7)
+        );
         let e = parse("mass_kg = 68\nstature_m = 170").unwrap_err();
         assert_eq!(
             e.to_string(),
