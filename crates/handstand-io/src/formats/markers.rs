@@ -1166,6 +1166,39 @@ mod tests {
     }
 
     #[test]
+    fn a_sacral_marker_stands_for_both_psis() {
+        let s = set(&[
+            "RWRA", "RWRB", "RSHO", "LSHO", "RASI", "LASI", "SACR", "RANK",
+        ]);
+        let r = resolve(&s, &MarkerOptions::default()).unwrap();
+        assert_eq!(r.marker_set, Some("Plug-in Gait full body"));
+        match &r.joints[2][0].source {
+            JointSource::Hip {
+                method,
+                right,
+                right_asis,
+                left_asis,
+                posterior,
+                ..
+            } => assert_eq!(
+                (*method, *right, *right_asis, *left_asis, posterior.clone()),
+                (HipMethod::Harrington, true, 4, 5, vec![6])
+            ),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(
+            r.joints[2][0].how,
+            "Harrington et al. 2007 regression from RASI, LASI, SACR"
+        );
+        // Without a posterior marker there is no pelvis frame, and no hip.
+        let s = set(&["RWRA", "RWRB", "RSHO", "LSHO", "RASI", "LASI", "RANK"]);
+        assert_eq!(
+            resolve(&s, &MarkerOptions::default()).unwrap_err().hint,
+            Some(Hint::MarkerName(2))
+        );
+    }
+
+    #[test]
     fn duplicate_names_are_ambiguous() {
         let s = set(&["RWrist", "RWrist", "RShoulder", "RHip", "RAnkle"]);
         assert!(resolve(&s, &MarkerOptions::default())
