@@ -458,10 +458,11 @@ fn a_static_trial_gives_the_offsets_a_hidden_marker_would() {
         "{:?}",
         helped.input_notes
     );
-    // The bare acromion reads the arms longer: the torque differs.
+    // The bare acromion reads the arms longer and the trunk shorter: measured 61.69 against
+    // the CSV's 55.83 % of planche.
     let want = reference().peak_shoulder_pct_planche;
     assert!(
-        (alone.peak_shoulder_pct_planche - want).abs() > 0.5,
+        (alone.peak_shoulder_pct_planche - want).abs() > 3.0,
         "{}",
         alone.peak_shoulder_pct_planche
     );

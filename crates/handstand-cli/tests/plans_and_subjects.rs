@@ -255,6 +255,21 @@ fn hip_reductions_that_leave_no_valid_ghjf_are_refused() {
     );
 }
 
+/// `handstand analyze examples/subject1.csv --subject SUBJECT --out DIR/out`, which must
+/// succeed: what it prints, and its summary.json.
+fn analyze_subject1(dir: &Path, subject: &Path) -> (String, handstand_io::summary::Summary) {
+    let out = dir.join("out");
+    let stdout = ok(&[
+        "analyze",
+        s(&example("subject1.csv")),
+        "--subject",
+        s(subject),
+        "--out",
+        s(&out),
+    ]);
+    (stdout, summary(&out.join("summary.json")))
+}
+
 #[test]
 fn a_body_mass_in_pounds_is_a_warning_naming_the_key() {
     let dir = scratch("subject_pounds");
@@ -263,30 +278,15 @@ fn a_body_mass_in_pounds_is_a_warning_naming_the_key() {
         "subject.toml",
         "name = \"Subject 1\"\nmass_kg = 158\n",
     );
-    let out = dir.join("out");
-    let stdout = ok(&[
-        "analyze",
-        s(&example("subject1.csv")),
-        "--subject",
-        s(&subject),
-        "--out",
-        s(&out),
-    ]);
+    let (stdout, got) = analyze_subject1(&dir, &subject);
     let want = format!(
         "{}: key 'mass_kg': 158 kg is outside 20-150 kg, the body masses of people who press to a handstand; the torques scale with it. If it is in pounds, give mass_kg = 71.7.",
         subject.display()
     );
     assert!(stdout.contains(&format!("warning: {want}")), "{stdout}");
-    assert!(summary(&out.join("summary.json")).warnings.contains(&want));
+    assert!(got.warnings.contains(&want));
     // A plausible mass says nothing of the kind.
-    let quiet = ok(&[
-        "analyze",
-        s(&example("subject1.csv")),
-        "--subject",
-        s(&example("subject1.toml")),
-        "--out",
-        s(&out),
-    ]);
+    let (quiet, _) = analyze_subject1(&dir, &example("subject1.toml"));
     assert!(!quiet.contains("mass_kg"), "{quiet}");
 }
 
@@ -299,17 +299,8 @@ fn link_lengths_that_are_not_the_statures_are_a_warning_naming_the_key() {
             "subject.toml",
             &format!("mass_kg = 68\nstature_m = {stature}\n"),
         );
-        let out = dir.join("out");
-        ok(&[
-            "analyze",
-            s(&example("subject1.csv")),
-            "--subject",
-            s(&subject),
-            "--out",
-            s(&out),
-            "-q",
-        ]);
-        (subject, summary(&out.join("summary.json")).warnings)
+        let (_, got) = analyze_subject1(&dir, &subject);
+        (subject, got.warnings)
     };
     // Subject 1's links (0.60, 0.53, 0.92 m) are those of a gymnast of about 1.8 m.
     let (_, fits) = analyse("1.78");

@@ -433,10 +433,9 @@ mod tests {
     use crate::synthesis::{synthesize, PressPlan};
     use std::f64::consts::PI;
 
-    #[test]
-    fn a_study_of_a_simulated_press_simulates_it_again() {
-        // A smooth press studied as if filmed: its simulation has the same timing, and the
-        // deeper pikes change the peak torque by a few % of planche at most.
+    /// A smooth 6 s press of a 65 kg body (links 0.60/0.52/0.90 m), GHJF at 37 % of the time,
+    /// S 140° and H 35° there: the subject and the press as if filmed.
+    fn smooth_press() -> (Subject, Trial) {
         let d = f64::to_radians;
         let subject = Subject::new(65.0, dempster());
         let model = subject.body_model([0.6, 0.52, 0.9]).unwrap();
@@ -447,7 +446,15 @@ mod tests {
             6.0,
             0.37,
         );
-        let trial = synthesize(&model, &plan).unwrap().trial;
+        (subject, synthesize(&model, &plan).unwrap().trial)
+    }
+
+    #[test]
+    fn a_study_of_a_simulated_press_simulates_it_again() {
+        // A smooth press studied as if filmed: its simulation has the same timing, and the
+        // deeper pikes change the peak torque by a few % of planche at most.
+        let d = f64::to_radians;
+        let (subject, trial) = smooth_press();
         let mut s = subject.clone();
         for (o, l) in s.overrides.iter_mut().zip([0.6, 0.52, 0.9]) {
             o.length_m = Some(l);
@@ -535,17 +542,7 @@ mod tests {
         // at the film's IP, lasts to the film's end, pikes no deeper than the film, and the
         // answer says what it assumed.
         use crate::strength::{Capacity, JointCapacity};
-        let d = f64::to_radians;
-        let subject = Subject::new(65.0, dempster());
-        let model = subject.body_model([0.6, 0.52, 0.9]).unwrap();
-        let plan = PressPlan::three_postures(
-            (d(10.0), d(90.0)),
-            (d(140.0), d(35.0)),
-            (d(180.0), d(180.0)),
-            6.0,
-            0.37,
-        );
-        let mut trial = synthesize(&model, &plan).unwrap().trial;
+        let (subject, mut trial) = smooth_press();
         let keep = trial.time_s.partition_point(|&t| t <= 4.5);
         trial.time_s.truncate(keep);
         trial.postures.truncate(keep);
