@@ -32,6 +32,7 @@ It creates a venv under target/blazepose-venv with the pinned packages when they
 
 import argparse
 import hashlib
+import io
 import json
 import os
 import re
@@ -100,20 +101,24 @@ def sha256(data):
 def fetch_package(path):
     """Returns {member name: bytes} of the npm package, checked against the pinned sums."""
     if path is None:
-        tmp = tempfile.mkdtemp(prefix="mediapipe-pose-")
-        subprocess.run(
-            ["npm", "pack", f"{NPM_PACKAGE}@{NPM_VERSION}", "--silent"],
-            cwd=tmp,
-            check=True,
-            stdout=subprocess.DEVNULL,
-        )
-        path = os.path.join(tmp, TGZ_NAME)
-    with open(path, "rb") as f:
-        got = sha256(f.read())
+        with tempfile.TemporaryDirectory(prefix="mediapipe-pose-") as tmp:
+            subprocess.run(
+                ["npm", "pack", f"{NPM_PACKAGE}@{NPM_VERSION}", "--silent"],
+                cwd=tmp,
+                check=True,
+                stdout=subprocess.DEVNULL,
+            )
+            with open(os.path.join(tmp, TGZ_NAME), "rb") as f:
+                tgz = f.read()
+        path = f"npm pack {NPM_PACKAGE}@{NPM_VERSION}"
+    else:
+        with open(path, "rb") as f:
+            tgz = f.read()
+    got = sha256(tgz)
     if got != TGZ_SHA256:
         sys.exit(f"{path}: sha256 {got}, expected {TGZ_SHA256} ({NPM_PACKAGE}@{NPM_VERSION})")
     files = {}
-    with tarfile.open(path) as tar:
+    with tarfile.open(fileobj=io.BytesIO(tgz)) as tar:
         for name in INPUT_SHA256:
             if name.startswith("package/"):
                 files[name] = tar.extractfile(name).read()
