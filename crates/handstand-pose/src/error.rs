@@ -6,9 +6,16 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq)]
 pub enum PoseError {
     /// A network failed to load or to run.
-    Model { network: &'static str, message: String },
+    Model {
+        network: &'static str,
+        message: String,
+    },
     /// The image's buffer does not match its stated size.
-    BadImage { width: usize, height: usize, bytes: usize },
+    BadImage {
+        width: usize,
+        height: usize,
+        bytes: usize,
+    },
     /// A tensor buffer of the wrong length.
     BadTensor { expected: usize, got: usize },
 }
@@ -19,7 +26,11 @@ impl fmt::Display for PoseError {
             PoseError::Model { network, message } => {
                 write!(f, "pose network {network}: {message}")
             }
-            PoseError::BadImage { width, height, bytes } => write!(
+            PoseError::BadImage {
+                width,
+                height,
+                bytes,
+            } => write!(
                 f,
                 "image of {width}x{height} pixels needs {} bytes of RGB, got {bytes}",
                 width * height * 3

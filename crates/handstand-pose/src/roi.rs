@@ -49,7 +49,10 @@ impl Roi {
         let (sin, cos) = self.rotation_rad.sin_cos();
         let dx = (u - 0.5) * self.width_px;
         let dy = (v - 0.5) * self.height_px;
-        [self.center_x_px + cos * dx - sin * dy, self.center_y_px + sin * dx + cos * dy]
+        [
+            self.center_x_px + cos * dx - sin * dy,
+            self.center_y_px + sin * dx + cos * dy,
+        ]
     }
 
     /// The crop's normalized point `(u, v)` at the image's point `p` in pixels (the inverse of
@@ -67,7 +70,12 @@ impl Roi {
     /// The crop's corners in the image, in pixels: top left, top right, bottom right, bottom
     /// left as the crop sees them (for drawing it).
     pub fn corners_px(&self) -> [[f32; 2]; 4] {
-        [self.to_image_px(0.0, 0.0), self.to_image_px(1.0, 0.0), self.to_image_px(1.0, 1.0), self.to_image_px(0.0, 1.0)]
+        [
+            self.to_image_px(0.0, 0.0),
+            self.to_image_px(1.0, 0.0),
+            self.to_image_px(1.0, 1.0),
+            self.to_image_px(0.0, 1.0),
+        ]
     }
 
     /// The whole image letterboxed into a square (`ImageToTensorCalculator` with
@@ -102,7 +110,10 @@ mod tests {
         assert_eq!((roi.center_x_px, roi.center_y_px), (300.0, 400.0));
         // The crop's top centre is 125 px above the hips.
         let top = roi.to_image_px(0.5, 0.0);
-        assert!(close(top[0], 300.0, 1e-4) && close(top[1], 275.0, 1e-4), "{top:?}");
+        assert!(
+            close(top[0], 300.0, 1e-4) && close(top[1], 275.0, 1e-4),
+            "{top:?}"
+        );
     }
 
     #[test]
@@ -116,9 +127,16 @@ mod tests {
         let left = Roi::from_alignment_points([300.0, 400.0], [220.0, 400.0]);
         assert!(close(left.rotation_rad, -PI / 2.0, 1e-6), "{left:?}");
         // In each case the crop's top centre lies towards the head, 1.25 radii out.
-        for (roi, head) in [(down, [300.0, 525.0]), (right, [400.0, 400.0]), (left, [200.0, 400.0])] {
+        for (roi, head) in [
+            (down, [300.0, 525.0]),
+            (right, [400.0, 400.0]),
+            (left, [200.0, 400.0]),
+        ] {
             let top = roi.to_image_px(0.5, 0.0);
-            assert!(close(top[0], head[0], 1e-3) && close(top[1], head[1], 1e-3), "{roi:?} {top:?}");
+            assert!(
+                close(top[0], head[0], 1e-3) && close(top[1], head[1], 1e-3),
+                "{roi:?} {top:?}"
+            );
         }
         // A body leaning 45° to the right of up.
         let lean = Roi::from_alignment_points([0.0, 0.0], [1.0, -1.0]);
@@ -137,12 +155,23 @@ mod tests {
         for (u, v) in [(0.0, 0.0), (1.0, 0.25), (0.3, 0.9), (0.5, 0.5)] {
             let p = roi.to_image_px(u, v);
             let back = roi.from_image_px(p);
-            assert!(close(back[0], u, 1e-5) && close(back[1], v, 1e-5), "{u} {v} {back:?}");
+            assert!(
+                close(back[0], u, 1e-5) && close(back[1], v, 1e-5),
+                "{u} {v} {back:?}"
+            );
         }
         // The corners are one side apart, and the centre is the centre.
         let c = roi.corners_px();
-        assert!(close((c[1][0] - c[0][0]).hypot(c[1][1] - c[0][1]), 410.0, 1e-3));
-        assert!(close((c[2][0] - c[1][0]).hypot(c[2][1] - c[1][1]), 410.0, 1e-3));
+        assert!(close(
+            (c[1][0] - c[0][0]).hypot(c[1][1] - c[0][1]),
+            410.0,
+            1e-3
+        ));
+        assert!(close(
+            (c[2][0] - c[1][0]).hypot(c[2][1] - c[1][1]),
+            410.0,
+            1e-3
+        ));
         let centre = roi.to_image_px(0.5, 0.5);
         assert!(close(centre[0], 812.5, 1e-4) && close(centre[1], 233.0, 1e-4));
     }

@@ -1,0 +1,179 @@
+//! tract's outputs on the stored crops against the outputs of MediaPipe's original `.tflite`
+//! models (run by the TFLite runtime, `ai-edge-litert`), stored by
+//! `tools/check_blazepose_onnx.py` in `tests/fixtures/blazepose_reference.json` with the
+//! tolerances it states: boxes 0.02 px of the 224 px input, score logits 0.01, landmark
+//! x, y, z 0.03 px of the 256 px crop, visibility and presence logits 0.01, pose flag 1e-4,
+//! heatmap logits 0.005 (so a heatmap's sum over its 4096 cells within 4096 times that).
+//! Both runtimes compute in f32 on the same fp16-exact weights: what differs is the order of
+//! the sums, far inside these bounds; a wrong conversion or a mis-set input moves outputs by
+//! pixels or whole logits.
+
+#[path = "../tests/support/png_file.rs"]
+mod png_file;
+
+use crate::landmarks::{HEATMAP_CELLS, LANDMARK_INPUT_PX, NUM_NETWORK_LANDMARKS};
+use crate::models::{output, Network, Networks, DETECTOR_INPUT_PX};
+use crate::LandmarkModel;
+use serde_json::Value;
+
+fn reference() -> Value {
+    let path = png_file::fixtures().join("blazepose_reference.json");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap()
+}
+
+fn number(value: &Value) -> f32 {
+    value
+        .as_f64()
+        .unwrap_or_else(|| panic!("not a number: {value}")) as f32
+}
+
+fn numbers(value: &Value) -> Vec<f32> {
+    value.as_array().unwrap().iter().map(number).collect()
+}
+
+/// The stored crop as the network's input: bytes mapped onto `[lo, hi]`.
+fn input(crop: &Value, side: usize, [lo, hi]: [f32; 2]) -> Vec<f32> {
+    let (width, height, rgb) = png_file::read_rgb8(crop.as_str().unwrap());
+    assert_eq!((width, height), (side, side), "{crop}");
+    rgb.iter()
+        .map(|&b| lo + b as f32 * (hi - lo) / 255.0)
+        .collect()
+}
+
+/// The largest difference seen for each quantity, printed for the record.
+#[derive(Default, Debug)]
+struct Largest(Vec<(&'static str, f32)>);
+
+impl Largest {
+    fn check(&mut self, what: &'static str, got: f32, want: f32, tolerance: f32, context: &str) {
+        let difference = (got - want).abs();
+        assert!(
+            difference <= tolerance,
+            "{context}: {what} {got}, reference {want}, tolerance {tolerance}"
+        );
+        match self.0.iter_mut().find(|(name, _)| *name == what) {
+            Some((_, largest)) => *largest = largest.max(difference),
+            None => self.0.push((what, difference)),
+        }
+    }
+}
+
+#[test]
+fn the_detector_matches_the_original_on_the_stored_frames() {
+    let reference = reference();
+    let tolerance = &reference["tolerance"];
+    let detector = Networks::build(LandmarkModel::Lite, 1).unwrap().detector;
+    let mut largest = Largest::default();
+    let entries = reference["pose_detection"].as_array().unwrap();
+    assert_eq!(entries.len(), 4);
+    for entry in entries {
+        let context = entry["crop"].to_string();
+        let outputs = detector
+            .run(&input(&entry["crop"], DETECTOR_INPUT_PX, [-1.0, 1.0]))
+            .unwrap();
+        let boxes = output(&detector, &outputs, 0, 2254 * 12).unwrap();
+        let scores = output(&detector, &outputs, 1, 2254).unwrap();
+        let top: Vec<usize> = entry["top_anchors"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap() as usize)
+            .collect();
+        let best = (0..2254)
+            .max_by(|&a, &b| scores[a].total_cmp(&scores[b]))
+            .unwrap();
+        assert_eq!(best, top[0], "{context}: best anchor");
+        for (k, &anchor) in top.iter().enumerate() {
+            largest.check(
+                "score logit",
+                scores[anchor],
+                number(&entry["scores"][k]),
+                number(&tolerance["scores"]),
+                &context,
+            );
+            let want = numbers(&entry["boxes"][k]);
+            for (got, want) in boxes[anchor * 12..anchor * 12 + 12].iter().zip(want) {
+                largest.check("box px", *got, want, number(&tolerance["boxes"]), &context);
+            }
+        }
+    }
+    eprintln!("pose_detection, largest differences: {largest:?}");
+}
+
+fn check_landmark_network(model: LandmarkModel, key: &str) {
+    let reference = reference();
+    let tolerance = &reference["tolerance"];
+    let network: Network = Networks::build(model, 1).unwrap().landmarks;
+    let mut largest = Largest::default();
+    let entries = reference[key].as_array().unwrap();
+    assert_eq!(entries.len(), 6);
+    let cells = HEATMAP_CELLS * HEATMAP_CELLS;
+    for entry in entries {
+        let context = format!("{key} {}", entry["crop"]);
+        let outputs = network
+            .run(&input(&entry["crop"], LANDMARK_INPUT_PX, [0.0, 1.0]))
+            .unwrap();
+        let landmarks = output(&network, &outputs, 0, NUM_NETWORK_LANDMARKS * 5).unwrap();
+        let flag = output(&network, &outputs, 1, 1).unwrap()[0];
+        let heatmap = output(&network, &outputs, 2, cells * NUM_NETWORK_LANDMARKS).unwrap();
+        largest.check(
+            "pose flag",
+            flag,
+            number(&entry["pose_flag"]),
+            number(&tolerance["pose_flag"]),
+            &context,
+        );
+        for k in 0..NUM_NETWORK_LANDMARKS {
+            let want = numbers(&entry["landmarks"][k]);
+            for axis in 0..5 {
+                let (what, tol) = if axis < 3 {
+                    ("landmark px", number(&tolerance["landmarks_xyz"]))
+                } else {
+                    ("landmark logit", number(&tolerance["landmarks_logits"]))
+                };
+                largest.check(what, landmarks[5 * k + axis], want[axis], tol, &context);
+            }
+            let channel: Vec<f32> = (0..cells)
+                .map(|cell| heatmap[cell * NUM_NETWORK_LANDMARKS + k])
+                .collect();
+            let heat_tolerance = number(&tolerance["heatmap"]);
+            let max = channel.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+            largest.check(
+                "heatmap max",
+                max,
+                number(&entry["heatmap_max"][k]),
+                heat_tolerance,
+                &context,
+            );
+            // The reference's argmax cell holds (within tolerance) the largest value here too.
+            let argmax = entry["heatmap_argmax"][k].as_u64().unwrap() as usize;
+            largest.check(
+                "heatmap at argmax",
+                channel[argmax],
+                max,
+                heat_tolerance * 2.0,
+                &context,
+            );
+            let sum: f64 = channel.iter().map(|&v| v as f64).sum();
+            largest.check(
+                "heatmap sum",
+                sum as f32,
+                number(&entry["heatmap_sum"][k]),
+                heat_tolerance * cells as f32,
+                &context,
+            );
+        }
+    }
+    eprintln!("{key}, largest differences: {largest:?}");
+}
+
+#[test]
+fn the_full_landmark_network_matches_the_original_on_the_stored_crops() {
+    check_landmark_network(LandmarkModel::Full, "pose_landmark_full");
+}
+
+#[test]
+fn the_lite_landmark_network_matches_the_original_on_the_stored_crops() {
+    check_landmark_network(LandmarkModel::Lite, "pose_landmark_lite");
+}
