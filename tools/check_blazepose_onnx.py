@@ -38,6 +38,7 @@ import zipfile
 TOOLS = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(TOOLS)
 sys.path.insert(0, TOOLS)
+sys.dont_write_bytecode = True  # no __pycache__ in tools/
 import blazepose_to_onnx as conv  # noqa: E402  (standard library only at import)
 
 VENV = os.path.join(REPO, "target", "blazepose-check-venv")

@@ -31,6 +31,7 @@ import zipfile
 TOOLS = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(TOOLS)
 sys.path.insert(0, TOOLS)
+sys.dont_write_bytecode = True  # no __pycache__ in tools/
 import check_blazepose_onnx as check  # noqa: E402  (standard library only at import)
 
 VENV = os.path.join(REPO, "target", "mediapipe-venv")
