@@ -53,7 +53,7 @@ pub(crate) fn ssd_anchors(options: &SsdAnchorOptions) -> Vec<Anchor> {
                     x_center: (column as f32 + options.anchor_offset) / cells as f32,
                     y_center: (row as f32 + options.anchor_offset) / cells as f32,
                 };
-                anchors.extend(std::iter::repeat_n(anchor, per_cell));
+                anchors.extend(std::iter::repeat(anchor).take(per_cell));
             }
         }
         layer += layers_of_stride;
