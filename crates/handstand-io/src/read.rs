@@ -21,7 +21,8 @@
 
 use crate::error::{Hint, InputError, ReadOption, Unit};
 use crate::formats::keypoints::{
-    parse_mediapipe_csv, parse_mediapipe_json, read_openpose_dir, Person,
+    is_pixel_keypoints_header, parse_mediapipe_csv, parse_mediapipe_json,
+    parse_pixel_keypoints_csv, read_openpose_dir, Person,
 };
 use crate::formats::markers::{
     hampel, measure_static, repair_side_swaps, to_trial, Calibration, HipMethod, MarkerOptions,
@@ -392,6 +393,16 @@ fn read_markers(
             })?;
             read_openpose_dir(path, fps, min_conf, o.person.unwrap_or(Person::Track))
         }
+        Format::Mediapipe if is_pixel_keypoints_header(text) => {
+            if o.image_size.is_some() {
+                return Err(InputError::new(
+                    path,
+                    "the keypoints are in pixels (columns NAME_x_px): an image size does not apply",
+                )
+                .with_hint(Hint::Drop(ReadOption::ImageSize)));
+            }
+            parse_pixel_keypoints_csv(path, text, o.fps, min_conf)
+        }
         Format::Mediapipe => {
             let image = o.image_size.ok_or_else(|| {
                 InputError::new(
@@ -532,7 +543,14 @@ pub fn preprocess(
     }
     let mut marker_opts = MarkerOptions {
         names: o.markers.clone(),
-        side: o.side.unwrap_or(Side::Right),
+        side: match (o.side, set.preferred_side.take()) {
+            (Some(side), _) => side,
+            (None, Some((side, why))) => {
+                notes.push(why);
+                side
+            }
+            (None, None) => Side::Right,
+        },
         plane: o.plane.unwrap_or(Plane::Auto),
         calibration: o.calibration,
         hip_method: o.hip_centre.unwrap_or_default(),

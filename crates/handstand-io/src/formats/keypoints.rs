@@ -719,6 +719,176 @@ pub fn parse_mediapipe_csv(
     Ok(set)
 }
 
+/// Whether a CSV header is handstand's own keypoints table (`handstand keypoints`): landmark
+/// columns in pixels, `<landmark>_x_px`.
+pub fn is_pixel_keypoints_header(text_head: &str) -> bool {
+    text_head
+        .lines()
+        .find(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .is_some_and(|h| h.to_ascii_lowercase().contains("_x_px"))
+}
+
+/// The columns `handstand keypoints` writes for each of the 33 landmarks, in order:
+/// `<name>_x_px`, `<name>_y_px`, `<name>_confidence`.
+pub fn pixel_keypoint_columns() -> Vec<String> {
+    MEDIAPIPE_33
+        .iter()
+        .flat_map(|n| {
+            [
+                format!("{n}_x_px"),
+                format!("{n}_y_px"),
+                format!("{n}_confidence"),
+            ]
+        })
+        .collect()
+}
+
+/// handstand's own keypoints table (`handstand keypoints`, docs/VIDEO.md): `frame`, `time_s`,
+/// then `<landmark>_x_px`, `<landmark>_y_px`, `<landmark>_confidence` for MediaPipe's 33
+/// landmarks, in pixels of the original frame (origin top left, y down); empty cells where
+/// no person was found. Without a `time_s` column the rows are frames at `fps`. The side of
+/// the chain is chosen from the confidences (`choose_side`) unless the reader is told one.
+pub fn parse_pixel_keypoints_csv(
+    file: &Path,
+    text: &str,
+    fps: Option<f64>,
+    min_confidence: f64,
+) -> Result<MarkerSet, InputError> {
+    use crate::csv_table::read_table;
+    use crate::error::Hint;
+    use crate::read::Location;
+    let table = read_table(file, text)?;
+    let err = |line: usize, m: String| InputError::new(file, m).at_line(line);
+    let col = |n: &str| table.header.iter().position(|h| h.eq_ignore_ascii_case(n));
+    let cols: Vec<(usize, usize, usize, Option<usize>)> = MEDIAPIPE_33
+        .iter()
+        .enumerate()
+        .filter_map(|(k, n)| {
+            let (x, y) = (col(&format!("{n}_x_px"))?, col(&format!("{n}_y_px"))?);
+            Some((k, x, y, col(&format!("{n}_confidence"))))
+        })
+        .collect();
+    if cols.is_empty() {
+        return Err(err(
+            table.header_line,
+            "no landmark columns: expected e.g. right_wrist_x_px, right_wrist_y_px, right_wrist_confidence".into(),
+        ));
+    }
+    let time_col = col("time_s");
+    let mut frames = Vec::with_capacity(table.rows.len());
+    let mut time_s = Vec::with_capacity(table.rows.len());
+    let mut locations = Vec::with_capacity(table.rows.len());
+    for row in &table.rows {
+        let num = |c: usize| table.number(file, row, c, None);
+        let mut f = [[f64::NAN, f64::NAN, 0.0]; 33];
+        for &(k, x, y, c) in &cols {
+            let confidence = c.map_or(Ok(1.0), num)?;
+            f[k] = [
+                num(x)?,
+                num(y)?,
+                if confidence.is_nan() { 0.0 } else { confidence },
+            ];
+        }
+        time_s.push(match (time_col, fps) {
+            (Some(c), _) => num(c)?,
+            (None, Some(r)) => frames.len() as f64 / r,
+            (None, None) => {
+                return Err(err(
+                    row.line,
+                    "no time_s column, and no frame rate was given".into(),
+                )
+                .with_hint(Hint::FrameRate))
+            }
+        });
+        locations.push(Location::Line(row.line));
+        frames.push(f);
+    }
+    if frames.is_empty() {
+        return Err(err(table.header_line, "no data rows".into()));
+    }
+    let preferred_side = choose_side(&frames, min_confidence);
+    let mut set = mediapipe_set(
+        time_s,
+        frames,
+        (1.0, 1.0),
+        min_confidence,
+        vec![format!(
+            "handstand keypoints (CSV, pixels), confidence threshold {min_confidence}"
+        )],
+    );
+    set.locations = locations;
+    set.preferred_side = preferred_side.map(|c| (c.side, c.describe()));
+    Ok(set)
+}
+
+/// The MediaPipe indices of the chain's landmarks (wrist, shoulder, hip, ankle), right then
+/// left.
+const MEDIAPIPE_CHAIN: [[usize; 4]; 2] = [[16, 12, 24, 28], [15, 11, 23, 27]];
+
+/// Two sides whose median confidences differ by at most this much are both seen: the chain
+/// takes their mean (a camera not quite square to the sagittal plane sees both).
+pub const BOTH_SIDES_WITHIN: f64 = 0.1;
+
+/// The side that feeds the sagittal chain of a side view, and why.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SideChoice {
+    pub side: super::markers::Side,
+    /// Median over the frames with a person of the mean confidence of the chain's four
+    /// landmarks: right, left.
+    pub confidence: [f64; 2],
+}
+
+impl SideChoice {
+    /// The sentence the summary gives.
+    pub fn describe(&self) -> String {
+        use super::markers::Side;
+        let [r, l] = self.confidence;
+        match self.side {
+            Side::Mean => format!("side: the mean of both (both seen alike: median confidence right {r:.2}, left {l:.2})"),
+            Side::Right => format!("side: right, which faces the camera (median confidence right {r:.2}, left {l:.2})"),
+            Side::Left => format!("side: left, which faces the camera (median confidence left {l:.2}, right {r:.2})"),
+        }
+    }
+}
+
+/// Which side faces the camera: per frame with a person (a chain landmark at or above
+/// `min_confidence`), the mean confidence of each side's wrist, shoulder, hip and ankle; the
+/// side with the higher median over the frames, or the mean of both when the medians are
+/// within `BOTH_SIDES_WITHIN`. None when no frame has a person. `frames` hold (x, y,
+/// confidence) per MediaPipe landmark.
+pub fn choose_side(frames: &[[[f64; 3]; 33]], min_confidence: f64) -> Option<SideChoice> {
+    use super::markers::Side;
+    let mut per_side: [Vec<f64>; 2] = Default::default();
+    for f in frames {
+        let means = MEDIAPIPE_CHAIN.map(|side| side.iter().map(|&k| f[k][2]).sum::<f64>() / 4.0);
+        let seen = MEDIAPIPE_CHAIN
+            .iter()
+            .flatten()
+            .any(|&k| f[k][2] >= min_confidence && f[k][0].is_finite());
+        if seen {
+            for (v, m) in per_side.iter_mut().zip(means) {
+                v.push(m);
+            }
+        }
+    }
+    let confidence = per_side.map(|mut v| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+    });
+    if confidence.iter().any(|c| c.is_nan()) {
+        return None;
+    }
+    let [r, l] = confidence;
+    let side = if (r - l).abs() <= BOTH_SIDES_WITHIN {
+        Side::Mean
+    } else if r > l {
+        Side::Right
+    } else {
+        Side::Left
+    };
+    Some(SideChoice { side, confidence })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -739,6 +909,97 @@ mod tests {
             "{{\"person_id\":[-1],\"pose_keypoints_2d\":[{}]}}",
             kp.join(",")
         )
+    }
+
+    /// A keypoints.csv as `handstand keypoints` writes it: every landmark at (100 + k, 200 +
+    /// 2k) px; the left chain seen at `left`, the right at `right`, other landmarks at 0.5.
+    fn pixel_table(rows: &[(f64, f64, f64)]) -> String {
+        let mut text = String::from("# handstand keypoints\nframe,time_s");
+        for c in pixel_keypoint_columns() {
+            text.push(',');
+            text.push_str(&c);
+        }
+        for (i, &(t, left, right)) in rows.iter().enumerate() {
+            text.push_str(&format!("\n{i},{t}"));
+            for k in 0..33 {
+                if left.is_nan() {
+                    text.push_str(",,,");
+                    continue;
+                }
+                let c = if MEDIAPIPE_CHAIN[1].contains(&k) {
+                    left
+                } else if MEDIAPIPE_CHAIN[0].contains(&k) {
+                    right
+                } else {
+                    0.5
+                };
+                text.push_str(&format!(",{},{},{c}", 100 + k, 200 + 2 * k));
+            }
+        }
+        text
+    }
+
+    #[test]
+    fn pixel_keypoints_read_in_pixels_with_the_side_facing_the_camera() {
+        use super::super::markers::Side;
+        let text = pixel_table(&[
+            (0.0, 0.9, 0.4),
+            (0.033, f64::NAN, f64::NAN),
+            (0.07, 0.95, 0.45),
+        ]);
+        assert!(is_pixel_keypoints_header(&text));
+        assert!(!is_pixel_keypoints_header(
+            "time,right_wrist_x,right_wrist_y"
+        ));
+        let m = parse_pixel_keypoints_csv(Path::new("k.csv"), &text, None, 0.3).unwrap();
+        assert_eq!(m.time_s, vec![0.0, 0.033, 0.07]);
+        let wrist = MEDIAPIPE_33
+            .iter()
+            .position(|n| *n == "left_wrist")
+            .unwrap();
+        assert_eq!(m.points[wrist][2], [115.0, 230.0, 0.0]);
+        assert!(m.points[wrist][1][0].is_nan(), "an empty row is no person");
+        assert!(m.y_down && m.metres_per_unit.is_none());
+        assert_eq!(m.locations[2], crate::read::Location::Line(5));
+        let (side, why) = m.preferred_side.unwrap();
+        assert_eq!(side, Side::Left);
+        assert_eq!(
+            why,
+            "side: left, which faces the camera (median confidence left 0.95, right 0.45)"
+        );
+        // Below the threshold a landmark is missing.
+        let m = parse_pixel_keypoints_csv(Path::new("k.csv"), &text, None, 0.92).unwrap();
+        assert!(m.points[wrist][0][0].is_nan() && m.points[wrist][2][0] == 115.0);
+        let e = parse_pixel_keypoints_csv(Path::new("k.csv"), "frame\n1", None, 0.3).unwrap_err();
+        assert!(
+            e.to_string().starts_with("k.csv:1: no landmark columns"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn both_sides_seen_alike_take_their_mean() {
+        use super::super::markers::Side;
+        let frame = |left: f64, right: f64| {
+            let mut f = [[1.0, 1.0, 0.0]; 33];
+            for k in MEDIAPIPE_CHAIN[1] {
+                f[k][2] = left;
+            }
+            for k in MEDIAPIPE_CHAIN[0] {
+                f[k][2] = right;
+            }
+            f
+        };
+        let c = choose_side(&[frame(0.8, 0.75), frame(0.9, 0.85)], 0.3).unwrap();
+        assert_eq!(c.side, Side::Mean);
+        assert_eq!(c.confidence, [0.85, 0.9]);
+        let c = choose_side(&[frame(0.2, 0.9), frame(0.1, 0.0), frame(0.3, 0.95)], 0.3).unwrap();
+        assert_eq!(
+            (c.side, c.confidence),
+            (Side::Right, [0.95, 0.3]),
+            "the frame without a person does not count"
+        );
+        assert_eq!(choose_side(&[frame(0.1, 0.1)], 0.3), None, "nobody seen");
     }
 
     #[test]

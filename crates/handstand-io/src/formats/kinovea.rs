@@ -177,6 +177,8 @@ pub fn parse(
             .iter()
             .map(|&(x, y)| Some([(x + 1, names[x].clone()), (y + 1, names[y].clone())]))
             .collect(),
+
+        preferred_side: None,
     })
 }
 

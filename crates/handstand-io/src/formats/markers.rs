@@ -31,6 +31,9 @@ pub struct MarkerSet {
     pub locations: Vec<Location>,
     /// Per marker, where the file has columns for it: (1-based column, header) of x and y.
     pub columns: Vec<Option<[(usize, String); 2]>>,
+    /// The side the file's own confidences choose (handstand keypoints), with the reason;
+    /// used when the reader is not told a side.
+    pub preferred_side: Option<(Side, String)>,
 }
 
 /// Why the markers cannot make a trial, and what would help.

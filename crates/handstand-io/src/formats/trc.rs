@@ -212,6 +212,8 @@ pub fn parse(
         notes,
         locations,
         columns: Vec::new(),
+
+        preferred_side: None,
     })
 }
 
