@@ -14,6 +14,7 @@ pub mod staging;
 pub mod strength_cmd;
 pub mod study_cmd;
 pub mod text_summary;
+pub mod video;
 
 use clap::{Parser, Subcommand};
 pub use failure::Failure;
@@ -42,6 +43,9 @@ pub enum Command {
     /// Can this gymnast do it? A film's joint torques against the gymnast's capacities, and
     /// those of the best press from the same start: feasible, coordination or strength.
     Strength(strength_cmd::StrengthArgs),
+    /// Only the keypoints of a video or a folder of image frames (BlazePose): keypoints.csv,
+    /// which analyze reads back, and overlay pictures to check them.
+    Keypoints(video::KeypointsArgs),
     /// Regenerate the SYNTHETIC example presses in examples/ (made by the model, not measured).
     MakeExamples(make_examples_cmd::MakeExamplesArgs),
 }
@@ -55,6 +59,7 @@ impl Command {
             Command::Simulate(args) => simulate_cmd::run(args),
             Command::Optimize(args) => optimize_cmd::run(args),
             Command::Strength(args) => strength_cmd::run(args),
+            Command::Keypoints(args) => video::run_keypoints(args),
             Command::MakeExamples(args) => make_examples_cmd::run(args),
         }
     }

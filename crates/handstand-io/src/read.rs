@@ -479,6 +479,24 @@ pub fn read_trial(path: &Path, o: &ReadOptions) -> Result<LoadedTrial, InputErro
     preprocess(path, format, set, o)
 }
 
+/// Reads keypoints found in the frames of a video (or a folder of images) at `path`, in
+/// pixels: MediaPipe's landmarks, through the whole preprocessing as a MediaPipe file is.
+pub fn read_video_keypoints(
+    path: &Path,
+    set: MarkerSet,
+    o: &ReadOptions,
+) -> Result<LoadedTrial, InputError> {
+    check_applicable(path, Format::Mediapipe, o)?;
+    if o.image_size.is_some() {
+        return Err(InputError::new(
+            path,
+            "the keypoints of a video are in pixels: an image size does not apply",
+        )
+        .with_hint(Hint::Drop(ReadOption::ImageSize)));
+    }
+    preprocess(path, Format::Mediapipe, set, o)
+}
+
 /// Steps 2-7 of the module docs, on markers read from `path`.
 pub fn preprocess(
     path: &Path,

@@ -52,10 +52,16 @@ fn image_files(dir: &Path) -> Vec<PathBuf> {
 
 /// Whether `path` is video input: a file with a video extension, a file of another
 /// extension (not a trial format's) in which ffprobe finds a video stream, or a folder that
-/// holds PNG or JPEG images.
+/// holds PNG or JPEG images and no JSON files (those are OpenPose's).
 pub fn is_video_input(path: &Path) -> bool {
     if path.is_dir() {
-        return !image_files(path).is_empty();
+        // An OpenPose folder may hold its rendered pictures beside its JSON files.
+        let has_json = std::fs::read_dir(path).is_ok_and(|entries| {
+            entries
+                .filter_map(Result::ok)
+                .any(|e| has_extension(&e.path(), &["json"]))
+        });
+        return !has_json && !image_files(path).is_empty();
     }
     if has_extension(path, &VIDEO_EXTENSIONS) {
         return true;
@@ -77,13 +83,34 @@ fn ffprobe_finds_video(path: &Path) -> bool {
 /// How to install ffmpeg, for the error when it is missing.
 pub const INSTALL_FFMPEG: &str = "install ffmpeg (Debian/Ubuntu: apt-get install ffmpeg; Fedora: dnf install ffmpeg; macOS: brew install ffmpeg; Windows: winget install ffmpeg) so that ffmpeg is on the PATH, or give a folder of numbered PNG/JPEG frames with --fps";
 
-/// Where frames come from.
-pub enum Frames {
+/// Where frames come from: a video or a folder, and the first frame once `prime` read it.
+pub struct Frames {
+    source: Source,
+    primed: Option<Frame>,
+}
+
+enum Source {
     Video(VideoFrames),
     Folder(FolderFrames),
 }
 
 impl Frames {
+    /// Reads the first frame now (it is still the first `next_frame` returns): a file that
+    /// is no video fails here, before anything slow starts.
+    pub fn prime(&mut self) -> Result<(), VideoError> {
+        if self.primed.is_none() {
+            self.primed = self.read()?;
+        }
+        Ok(())
+    }
+
+    fn read(&mut self) -> Result<Option<Frame>, VideoError> {
+        match &mut self.source {
+            Source::Video(v) => v.next_frame(),
+            Source::Folder(f) => f.next_frame(),
+        }
+    }
+
     /// Opens a video file or a folder of numbered images (`fps` is needed for a folder,
     /// refused for a video, whose container has the times).
     pub fn open(path: &Path, fps: Option<f64>) -> Result<Frames, VideoError> {
@@ -100,7 +127,10 @@ impl Frames {
                     format!("the frame rate must be a positive number (got {fps})"),
                 ));
             }
-            return FolderFrames::open(path, fps).map(Frames::Folder);
+            return FolderFrames::open(path, fps).map(|f| Frames {
+                source: Source::Folder(f),
+                primed: None,
+            });
         }
         if fps.is_some() {
             return Err(VideoError::new(
@@ -108,22 +138,25 @@ impl Frames {
                 "a frame rate does not apply to a video file: its frames carry their own times (leave out --fps)",
             ));
         }
-        VideoFrames::open(path).map(Frames::Video)
+        VideoFrames::open(path).map(|v| Frames {
+            source: Source::Video(v),
+            primed: None,
+        })
     }
 
     /// The next frame, None at the end.
     pub fn next_frame(&mut self) -> Result<Option<Frame>, VideoError> {
-        match self {
-            Frames::Video(v) => v.next_frame(),
-            Frames::Folder(f) => f.next_frame(),
+        match self.primed.take() {
+            Some(f) => Ok(Some(f)),
+            None => self.read(),
         }
     }
 
     /// How many frames there are, when known before decoding (a folder).
     pub fn len_hint(&self) -> Option<usize> {
-        match self {
-            Frames::Video(_) => None,
-            Frames::Folder(f) => Some(f.files.len()),
+        match &self.source {
+            Source::Video(v) => v.stated_frames,
+            Source::Folder(f) => Some(f.files.len()),
         }
     }
 }
@@ -179,6 +212,21 @@ pub struct VideoFrames {
     log: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
     next_index: usize,
     done: bool,
+    /// The frame count the container states (for a progress bar; never for times).
+    stated_frames: Option<usize>,
+}
+
+/// The number of frames the container states, if ffprobe can tell.
+fn stated_frames(path: &Path) -> Option<usize> {
+    let out = Command::new("ffprobe")
+        .args(["-v", "error", "-select_streams", "v:0"])
+        .args(["-show_entries", "stream=nb_frames", "-of", "csv=p=0"])
+        .arg(path)
+        .stdin(Stdio::null())
+        .stderr(Stdio::null())
+        .output()
+        .ok()?;
+    String::from_utf8_lossy(&out.stdout).trim().parse().ok()
 }
 
 impl VideoFrames {
@@ -248,6 +296,7 @@ impl VideoFrames {
             log,
             next_index: 0,
             done: false,
+            stated_frames: stated_frames(path),
         })
     }
 

@@ -7,6 +7,7 @@
 //! An I/O crate: it runs ffmpeg and reads and writes image files; it prints nothing.
 
 pub mod error;
+pub mod extract;
 pub mod frames;
 pub mod keypoints;
 pub mod overlay;

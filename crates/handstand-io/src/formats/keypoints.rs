@@ -806,19 +806,28 @@ pub fn parse_pixel_keypoints_csv(
     if frames.is_empty() {
         return Err(err(table.header_line, "no data rows".into()));
     }
-    let preferred_side = choose_side(&frames, min_confidence);
-    let mut set = mediapipe_set(
+    let mut set = pixel_keypoints_set(
         time_s,
         frames,
-        (1.0, 1.0),
         min_confidence,
-        vec![format!(
-            "handstand keypoints (CSV, pixels), confidence threshold {min_confidence}"
-        )],
+        format!("handstand keypoints (CSV, pixels), confidence threshold {min_confidence}"),
     );
     set.locations = locations;
-    set.preferred_side = preferred_side.map(|c| (c.side, c.describe()));
     Ok(set)
+}
+
+/// The marker set of MediaPipe landmarks in pixels, (x, y, confidence) per landmark per
+/// frame (NaN where nobody was found), with the side facing the camera (`choose_side`).
+pub fn pixel_keypoints_set(
+    time_s: Vec<f64>,
+    frames: Vec<[[f64; 3]; 33]>,
+    min_confidence: f64,
+    note: String,
+) -> MarkerSet {
+    let preferred_side = choose_side(&frames, min_confidence);
+    let mut set = mediapipe_set(time_s, frames, (1.0, 1.0), min_confidence, vec![note]);
+    set.preferred_side = preferred_side.map(|c| (c.side, c.describe()));
+    set
 }
 
 /// The MediaPipe indices of the chain's landmarks (wrist, shoulder, hip, ankle), right then
