@@ -42,6 +42,8 @@ def read_trial(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    model: Optional[str] = None,
+    overlay_every: Optional[int] = None,
     max_gap: int = 5,
 ) -> Trial:
     """Reads a trial in any format ``handstand analyze`` reads (handstand CSV, OpenSim TRC,
@@ -54,7 +56,9 @@ def read_trial(
     ``hip_centre``: "harrington" or "davis", the hip centre regression of 3D pelvis markers;
     ``shoulder_offset``: mm, the shoulder centre below the acromion marker; ``static_trial``:
     a static TRC/C3D of the same markers that measures both; ``max_gap``: longest run of
-    missing frames filled. Raises HandstandError with the
+    missing frames filled. A video file or a folder of numbered PNG/JPEG frames (with
+    ``fps``) is read through BlazePose keypoints (docs/VIDEO.md): ``model``: "full" or
+    "lite"; ``overlay_every``: an overlay picture each N-th frame (where pictures are written). Raises HandstandError with the
     file, line and column at fault, FileNotFoundError for a missing file."""
 
 def analyze(
@@ -92,6 +96,8 @@ def analyze(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    model: Optional[str] = None,
+    overlay_every: Optional[int] = None,
     max_gap: int = 5,
 ) -> Analysis:
     """Analyses a press as ``handstand analyze``: joint forces and torques, balance, phases.
@@ -155,6 +161,8 @@ def simulate(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    model: Optional[str] = None,
+    overlay_every: Optional[int] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand simulate``: a smooth press from a ``plan`` or ``like`` a digitized press,
@@ -198,6 +206,8 @@ def optimize(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    model: Optional[str] = None,
+    overlay_every: Optional[int] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand optimize``: the optimal press from an initial position to the handstand
@@ -237,6 +247,8 @@ def strength(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    model: Optional[str] = None,
+    overlay_every: Optional[int] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand strength``: a film's joint torques against the gymnast's capacities, and
@@ -274,6 +286,8 @@ def study(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    model: Optional[str] = None,
+    overlay_every: Optional[int] = None,
     max_gap: int = 5,
 ) -> Output:
     """``handstand study``: the paper's whole study (Tables 1 and 2, Figures 2-8, findings,
@@ -329,6 +343,8 @@ def analyze_many(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    model: Optional[str] = None,
+    overlay_every: Optional[int] = None,
     max_gap: int = 5,
 ) -> Batch:
     """Analyses many trials as ``handstand analyze`` does with several (folders expanded, a

@@ -282,3 +282,192 @@ impl Extraction {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use handstand_pose::{Landmark, Roi};
+
+    /// Poses made up for the tests: a person `size_px` tall in every frame but those in
+    /// `absent`, detected in the first frame they appear in.
+    struct MadeUp {
+        size_px: f32,
+        absent: std::ops::Range<usize>,
+        frame: usize,
+    }
+
+    impl PoseSource for MadeUp {
+        fn pose(&mut self, image: Image<'_>) -> Result<Option<Pose>, PoseError> {
+            let k = self.frame;
+            self.frame += 1;
+            if self.absent.contains(&k) {
+                return Ok(None);
+            }
+            let landmarks = std::array::from_fn(|i| Landmark {
+                x_px: 10.0 + 0.5 * self.size_px * i as f32 / 32.0,
+                y_px: 5.0 + self.size_px * i as f32 / 32.0,
+                z: 0.0,
+                visibility: 0.9,
+                presence: 0.9,
+            });
+            Ok(Some(Pose {
+                landmarks,
+                presence: 0.9,
+                detected: k == 0 || k == self.absent.end,
+                roi: Roi {
+                    center_x_px: image.width as f32 / 2.0,
+                    center_y_px: image.height as f32 / 2.0,
+                    width_px: 20.0,
+                    height_px: 20.0,
+                    rotation_rad: 0.0,
+                },
+            }))
+        }
+    }
+
+    fn folder(name: &str, frames: usize) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("handstand-extract-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        for k in 0..frames {
+            image::save_buffer(
+                dir.join(format!("f{k:03}.png")),
+                &[40; 32 * 24 * 3],
+                32,
+                24,
+                image::ExtendedColorType::Rgb8,
+            )
+            .unwrap();
+        }
+        dir
+    }
+
+    fn run(
+        name: &str,
+        frames: usize,
+        mut source: MadeUp,
+        overlay: Option<OverlayFrames>,
+    ) -> (Extraction, PathBuf) {
+        let dir = folder(name, frames);
+        let o = overlay.map(|frames| OverlayOptions {
+            dir: dir.join("overlay"),
+            frames,
+            min_confidence: 0.3,
+        });
+        let mut seen = 0;
+        let x = extract(
+            &dir,
+            &mut Frames::open(&dir, Some(20.0)).unwrap(),
+            &mut source,
+            o.as_ref(),
+            &mut |k| seen = k,
+        )
+        .unwrap();
+        assert_eq!(seen, frames);
+        (x, dir)
+    }
+
+    #[test]
+    fn every_frame_gets_its_pose_and_spaced_overlay_pictures() {
+        let (x, dir) = run(
+            "ok",
+            12,
+            MadeUp {
+                size_px: 20.0,
+                absent: 4..6,
+                frame: 0,
+            },
+            Some(OverlayFrames::Spaced),
+        );
+        assert_eq!((x.width, x.height, x.frames.len()), (32, 24, 12));
+        assert_eq!(x.frames_with_person(), 10);
+        assert_eq!(x.detections(), 2, "the first frame and after the loss");
+        assert_eq!(x.frames[11].time_s, 0.55);
+        assert_eq!(
+            x.frames[3].pose.as_ref().unwrap().landmarks[2],
+            [10.625, 6.25, 0.9f32 as f64]
+        );
+        // 20 frames/s, a picture each 0.1 s: frames 0, 2, 4, ...
+        assert_eq!(x.overlay_pictures, 6);
+        assert!(dir.join("overlay/frame_000010.png").is_file());
+        assert!(!dir.join("overlay/frame_000011.png").exists());
+        x.check(0.3).unwrap();
+        let (x, dir) = run(
+            "all",
+            12,
+            MadeUp {
+                size_px: 20.0,
+                absent: 0..0,
+                frame: 0,
+            },
+            Some(OverlayFrames::Every(5)),
+        );
+        assert_eq!(x.overlay_pictures, 3);
+        assert!(dir.join("overlay/frame_000005.png").is_file());
+    }
+
+    #[test]
+    fn recordings_the_analysis_cannot_use_are_refused() {
+        let (x, _) = run(
+            "short",
+            9,
+            MadeUp {
+                size_px: 20.0,
+                absent: 0..0,
+                frame: 0,
+            },
+            None,
+        );
+        let e = x.check(0.3).unwrap_err().to_string();
+        assert!(
+            e.contains("too short: 9 frame(s) from 0.000 s to 0.400 s"),
+            "{e}"
+        );
+        let (x, _) = run(
+            "nobody",
+            12,
+            MadeUp {
+                size_px: 20.0,
+                absent: 0..12,
+                frame: 0,
+            },
+            None,
+        );
+        let e = x.check(0.3).unwrap_err().to_string();
+        assert!(
+            e.contains("no person found in any of the 12 frames (0.000 s to 0.550 s)"),
+            "{e}"
+        );
+        // 4 px tall in a 24 px frame: below a fifth of it.
+        let (x, _) = run(
+            "small",
+            12,
+            MadeUp {
+                size_px: 4.0,
+                absent: 0..0,
+                frame: 0,
+            },
+            None,
+        );
+        let e = x.check(0.3).unwrap_err();
+        assert_eq!(e.frame.map(|f| f.0), Some(6), "named at the median frame");
+        assert!(
+            e.message
+                .starts_with("the person is too small to measure: 4 px across"),
+            "{e}"
+        );
+        // 20 px of a 24 px frame: measured.
+        let (x, _) = run(
+            "big",
+            12,
+            MadeUp {
+                size_px: 20.0,
+                absent: 0..0,
+                frame: 0,
+            },
+            None,
+        );
+        assert!(x.check(0.3).is_ok());
+    }
+}

@@ -1,0 +1,242 @@
+//! Video in, through the real binary: the keypoints table read back, and recordings refused
+//! with the file (and frame) at fault, a non-zero exit and nothing written.
+
+mod common;
+use common::*;
+use std::path::Path;
+use std::process::Command;
+
+const SUBJECT_WITH_LENGTHS: &str =
+    "mass_kg = 65\n[arms]\nlength_m = 0.6\n[trunk]\nlength_m = 0.52\n[legs]\nlength_m = 0.9\n";
+
+/// The landmark order of the table (MediaPipe's), as the reader names them.
+const LEFT_CHAIN: [usize; 4] = [15, 11, 23, 27];
+const RIGHT_CHAIN: [usize; 4] = [16, 12, 24, 28];
+
+/// A keypoints.csv as `handstand keypoints` writes it, of a SYNTHETIC press fragment (the
+/// body turning about the wrist, 300 px a metre): the left side seen at 0.95, the right at
+/// 0.4; frames in `absent` have nobody.
+fn keypoints_table(frames: usize, absent: std::ops::Range<usize>) -> String {
+    let names = handstand_io::formats::keypoints::pixel_keypoint_columns();
+    let mut text = format!(
+        "# handstand keypoints of a SYNTHETIC press\nframe,time_s,{}\n",
+        names.join(",")
+    );
+    for k in 0..frames {
+        let t = k as f64 / 32.0;
+        text.push_str(&format!("{k},{t}"));
+        if absent.contains(&k) {
+            text.push_str(&",".repeat(99));
+            text.push('\n');
+            continue;
+        }
+        let th1: f64 = 1.7 - 0.4 * (1.0 - (t * 1.2).cos());
+        let (th2, th3) = (th1 + 2.6 - 0.5 * t, th1 + 4.3 - 0.9 * t);
+        let p1 = (0.6 * th1.cos(), 0.6 * th1.sin());
+        let p2 = (p1.0 + 0.52 * th2.cos(), p1.1 + 0.52 * th2.sin());
+        let p3 = (p2.0 + 0.9 * th3.cos(), p2.1 + 0.9 * th3.sin());
+        let joints = [(0.0, 0.0), p1, p2, p3];
+        for l in 0..33 {
+            let (j, confidence) = match (
+                LEFT_CHAIN.iter().position(|&c| c == l),
+                RIGHT_CHAIN.iter().position(|&c| c == l),
+            ) {
+                (Some(j), _) => (j, 0.95),
+                (_, Some(j)) => (j, 0.4),
+                _ => (1, 0.5),
+            };
+            let (x, y) = joints[j];
+            text.push_str(&format!(
+                ",{},{},{confidence}",
+                500.0 + 300.0 * x,
+                800.0 - 300.0 * y
+            ));
+        }
+        text.push('\n');
+    }
+    text
+}
+
+fn fails(args: &[&str]) -> String {
+    let o = handstand(args);
+    let (_, err) = text(&o);
+    assert!(!o.status.success(), "handstand {args:?} should fail");
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+fn has_ffmpeg() -> bool {
+    let found = Command::new("ffmpeg").arg("-version").output().is_ok();
+    if !found {
+        eprintln!("skipped: ffmpeg is not installed (apt-get install ffmpeg)");
+    }
+    found
+}
+
+#[test]
+fn a_keypoints_table_reads_back_with_the_side_facing_the_camera() {
+    let dir = scratch("video_table");
+    let table = dir.join("keypoints.csv");
+    std::fs::write(&table, keypoints_table(64, 20..23)).unwrap();
+    std::fs::write(dir.join("s.toml"), SUBJECT_WITH_LENGTHS).unwrap();
+    let out = dir.join("out");
+    let scale = (1.0f64 / 300.0).to_string();
+    ok(&[
+        "analyze",
+        table.to_str().unwrap(),
+        "--subject",
+        dir.join("s.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--scale",
+        &scale,
+        "--quiet",
+    ]);
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(
+        summary.contains(
+            "side: left, which faces the camera (median confidence left 0.95, right 0.40)"
+        ),
+        "{summary}"
+    );
+    // The frames without a person are a gap: filled up to --max-gap, refused beyond.
+    let err = fails(&[
+        "analyze",
+        table.to_str().unwrap(),
+        "--subject",
+        dir.join("s.toml").to_str().unwrap(),
+        "--out",
+        dir.join("out2").to_str().unwrap(),
+        "--scale",
+        &scale,
+        "--max-gap",
+        "2",
+    ]);
+    assert!(
+        err.contains("keypoints.csv:23"),
+        "the gap's first line: {err}"
+    );
+    assert!(err.contains("--max-gap"), "{err}");
+    assert!(!dir.join("out2").exists());
+}
+
+#[test]
+fn a_frames_folder_needs_its_frame_rate() {
+    let dir = scratch("video_folder_fps");
+    let frames = dir.join("frames");
+    std::fs::create_dir_all(&frames).unwrap();
+    for k in 0..3 {
+        image::save_buffer(
+            frames.join(format!("frame_{k}.png")),
+            &[0; 8 * 8 * 3],
+            8,
+            8,
+            image::ExtendedColorType::Rgb8,
+        )
+        .unwrap();
+    }
+    let out = dir.join("out");
+    let err = fails(&[
+        "keypoints",
+        frames.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains(&format!(
+            "{}: a folder of image frames has no times: give the frame rate with --fps",
+            frames.display()
+        )),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn a_file_that_is_not_a_video_is_refused_and_nothing_is_written() {
+    if !has_ffmpeg() {
+        return;
+    }
+    let dir = scratch("video_not_a_video");
+    let file = dir.join("press.mp4");
+    std::fs::write(&file, "this is no video\n").unwrap();
+    std::fs::write(dir.join("s.toml"), SUBJECT_WITH_LENGTHS).unwrap();
+    let out = dir.join("out");
+    let err = fails(&[
+        "analyze",
+        file.to_str().unwrap(),
+        "--subject",
+        dir.join("s.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains(&format!("{}: not a video ffmpeg can read", file.display())),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+    let err = fails(&[
+        "keypoints",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--fps",
+        "30",
+    ]);
+    assert!(err.contains("leave out --fps"), "{err}");
+}
+
+#[test]
+fn without_ffmpeg_the_error_says_how_to_install_it() {
+    let dir = scratch("video_no_ffmpeg");
+    let file = dir.join("press.mov");
+    std::fs::write(&file, "not read").unwrap();
+    let empty = dir.join("bin");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_handstand"))
+        .args(["keypoints", file.to_str().unwrap(), "--out"])
+        .arg(dir.join("out"))
+        .env("PATH", &empty)
+        .output()
+        .unwrap();
+    let (_, err) = text(&o);
+    assert!(!o.status.success());
+    assert!(err.contains("ffmpeg is needed to read video"), "{err}");
+    assert!(
+        err.contains("apt-get install ffmpeg") && err.contains("brew install ffmpeg"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_video_needs_a_calibration_or_the_subjects_lengths() {
+    let dir = scratch("video_calibration");
+    let file = dir.join("press.mp4");
+    std::fs::write(&file, "not read").unwrap();
+    std::fs::write(dir.join("s.toml"), "mass_kg = 65\n").unwrap();
+    let err = fails(&[
+        "analyze",
+        file.to_str().unwrap(),
+        "--subject",
+        dir.join("s.toml").to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("the keypoints of a video are in pixels: give --scale (metres per pixel)"),
+        "{err}"
+    );
+    // Video options on a trial that is no video are refused.
+    let err = fails(&[
+        "analyze",
+        example("subject1.csv").to_str().unwrap(),
+        "--subject",
+        example("subject1.toml").to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--model",
+        "lite",
+    ]);
+    assert!(err.contains("are for video input (drop --model"), "{err}");
+    assert!(!Path::new(&dir.join("out")).exists());
+}
