@@ -79,7 +79,8 @@ fn a_variable_frame_rate_video_keeps_its_presentation_times() {
         return;
     }
     let dir = scratch("vfr");
-    // Frames held for 1/30 s, then 1/60 s, as a phone records when the light changes.
+    // Frames held for 1/30 s, then 1/60 s, as a phone records when the light changes
+    // (setpts on a 1/600 s time base, kept by the encoder).
     let durations = [
         1.0 / 30.0,
         1.0 / 30.0,
@@ -88,30 +89,33 @@ fn a_variable_frame_rate_video_keeps_its_presentation_times() {
         1.0 / 60.0,
         1.0 / 60.0,
     ];
-    let mut list = String::new();
-    for (k, d) in durations.iter().enumerate() {
-        let png = dir.join(format!("f{k}.png"));
-        write_frame(&png, 30 * k as u8);
-        list.push_str(&format!("file '{}'\nduration {d}\n", png.display()));
+    for k in 0..durations.len() {
+        write_frame(&dir.join(format!("f{k}.png")), 30 * k as u8);
     }
-    // The concat demuxer needs the last file again to honour the last duration.
-    list.push_str(&format!("file '{}'\n", dir.join("f5.png").display()));
-    std::fs::write(dir.join("list.txt"), list).unwrap();
-    let video = dir.join("vfr.mkv");
+    let video = dir.join("vfr.nut");
     let made = Command::new("ffmpeg")
         .args([
             "-hide_banner",
             "-loglevel",
             "error",
             "-y",
-            "-f",
-            "concat",
-            "-safe",
-            "0",
+            "-framerate",
+            "30",
             "-i",
         ])
-        .arg(dir.join("list.txt"))
-        .args(["-fps_mode", "vfr", "-c:v", "ffv1"])
+        .arg(dir.join("f%d.png"))
+        .args([
+            "-vf",
+            "settb=1/600,setpts=if(lt(N\\,3)\\,N/30\\,0.1+(N-3)/60)/TB",
+        ])
+        .args([
+            "-fps_mode",
+            "passthrough",
+            "-enc_time_base",
+            "1/600",
+            "-c:v",
+            "ffv1",
+        ])
         .arg(&video)
         .status()
         .unwrap();
@@ -169,7 +173,7 @@ fn a_stored_rotation_turns_the_frames() {
     assert_eq!(frames.len(), 3);
     assert_eq!((frames[0].width, frames[0].height), (48, 64));
     assert_eq!(frames[0].rgb.len(), 48 * 64 * 3);
-    assert_eq!(frames[2].time_s, 2.0 / 30.0);
+    assert!((frames[2].time_s - 2.0 / 30.0).abs() < 1e-6);
 }
 
 #[test]
