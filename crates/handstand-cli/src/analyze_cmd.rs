@@ -1,7 +1,8 @@
 //! `handstand analyze`: a digitized press in; joint torques, balance and phases out.
 
+use crate::failure::Spelling;
 use crate::failure::{io_failure, Failure};
-use crate::input::{load_trial, InputArgs};
+use crate::input::{load_trial_writing, InputArgs};
 use crate::staging::stage;
 use crate::text_summary::print_summary;
 use clap::{Args, ValueEnum};
@@ -28,13 +29,16 @@ use std::path::{Path, PathBuf};
   handstand analyze press_mm.csv --units mm --subject me.toml --out out --hampel 5,3
   handstand analyze openpose_folder --fps 30 --scale 0.0031 --subject me.toml --out out
   handstand analyze half_press.csv --subject me.toml --out out --fp-time 2.7
+  handstand analyze press.mp4 --subject me.toml --out out
 
 Before any physics the trial is checked: segment lengths that are no human body's stop the run
 and name the unit that would fit; rounded clocks are rebuilt; any motion gets its loads, and
 phases that are not found are null with the reason (docs/INPUT.md, docs/PHASES.md).")]
 pub struct AnalyzeArgs {
     /// Trials: handstand CSV (time, wrist_x, wrist_y, shoulder_x, ... in any order), OpenSim
-    /// TRC, C3D, a folder of OpenPose JSON files, MediaPipe CSV/JSON or a Kinovea export.
+    /// TRC, C3D, a folder of OpenPose JSON files, MediaPipe CSV/JSON, a Kinovea export, a
+    /// video (keypoints found by BlazePose, written to keypoints.csv and overlay/ in the
+    /// output folder; docs/VIDEO.md) or a folder of numbered PNG/JPEG frames (with --fps).
     /// Several files, or a folder of them, are analysed in parallel.
     #[arg(required = true)]
     pub trials: Vec<PathBuf>,
@@ -407,7 +411,8 @@ pub fn declares_synthetic(path: &Path) -> bool {
 }
 
 /// The trials named on the command line: files as given; a folder of trial files (.csv,
-/// .trc, .c3d) expands to them, in name order; any other folder is one OpenPose recording.
+/// .trc, .c3d) or videos (.mp4, .mov, ...) expands to them, in name order; any other folder
+/// is one recording (OpenPose JSON files, or numbered image frames).
 pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
     let mut out = Vec::new();
     for p in paths {
@@ -419,6 +424,7 @@ pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
                     f.extension().is_some_and(|x| {
                         ["csv", "trc", "c3d"]
                             .iter()
+                            .chain(&handstand_video::frames::VIDEO_EXTENSIONS)
                             .any(|k| x.eq_ignore_ascii_case(k))
                     })
                 })
@@ -458,11 +464,14 @@ fn analyze_one(
     batch: bool,
 ) -> Result<(Analysis, Summary), Failure> {
     let subject = subject_for(trial, args, batch)?;
-    let loaded = load_trial(
+    let loaded = load_trial_writing(
         trial,
         &args.input.formats,
         args.input.max_gap,
         &subject.subject,
+        Spelling::Flags,
+        Some(dir),
+        args.quiet || batch,
     )?;
     let a = analyze(
         &loaded.trial,

@@ -2,11 +2,13 @@
 //! (which does all the reading and preprocessing, the same for every format).
 
 use crate::failure::{Failure, Spelling};
+use crate::video::{is_video_input, video_keypoints, VideoArgs, OVERLAY_DIR};
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
 use handstand_io::formats::keypoints::Person;
 use handstand_io::formats::markers::{Calibration, HipMethod, Plane, Side};
 use handstand_io::read::{read_trial, Format as FileFormat, LoadedTrial, ReadOptions};
+use handstand_io::read::{read_video_keypoints, DEFAULT_MIN_CONFIDENCE};
 use handstand_io::Unit;
 use std::path::Path;
 
@@ -142,6 +144,9 @@ pub struct InputArgs {
     /// press no longer matters, e.g. --static static.c3d (in Python static_trial=).
     #[arg(long = "static-trial", visible_alias = "static", value_name = "FILE")]
     pub static_trial: Option<std::path::PathBuf>,
+
+    #[command(flatten)]
+    pub video: VideoArgs,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -349,6 +354,71 @@ pub fn load_trial_spelled(
     subject: &Subject,
     spelling: Spelling,
 ) -> Result<LoadedTrial, Failure> {
-    read_trial(path, &args.read_options(path, subject, max_gap, spelling)?)
-        .map_err(|e| Failure::from_input(e, spelling))
+    load_trial_writing(path, args, max_gap, subject, spelling, None, false)
+}
+
+/// `load_trial_spelled`; a video or a folder of image frames becomes keypoints first
+/// (docs/VIDEO.md), written with the overlay pictures into `keypoints_dir` if given, with a
+/// progress bar unless `quiet`. A video without a calibration is calibrated from the
+/// subject's link lengths.
+pub fn load_trial_writing(
+    path: &Path,
+    args: &InputArgs,
+    max_gap: usize,
+    subject: &Subject,
+    spelling: Spelling,
+    keypoints_dir: Option<&Path>,
+    quiet: bool,
+) -> Result<LoadedTrial, Failure> {
+    let video = args.format == Format::Auto && is_video_input(path);
+    if !video {
+        if args.video.model.is_some() || args.video.overlay_every.is_some() {
+            return Err(Failure(format!(
+                "{}: a landmark model and overlay pictures are for video input (drop {} and {})",
+                path.display(),
+                spelling.option("model"),
+                spelling.option("overlay-every")
+            )));
+        }
+        return read_trial(path, &args.read_options(path, subject, max_gap, spelling)?)
+            .map_err(|e| Failure::from_input(e, spelling));
+    }
+    let mut options = args.read_options(path, subject, max_gap, spelling)?;
+    if matches!(options.calibration, Calibration::FileUnits) && args.units.is_none() {
+        let lengths: Option<Vec<f64>> = subject.overrides.iter().map(|o| o.length_m).collect();
+        options.calibration = Calibration::TotalLength(lengths.map(|l| l.iter().sum()).ok_or_else(|| {
+            Failure(format!(
+                "{}: the keypoints of a video are in pixels: give {} (metres per pixel), {} X1,Y1,X2,Y2,METRES, or the subject's arms, trunk and legs length_m (a video is then calibrated from the subject)",
+                path.display(),
+                spelling.option("scale"),
+                spelling.option("calibrate")
+            ))
+        })?);
+    }
+    let kp = video_keypoints(
+        path,
+        args.fps,
+        &args.video,
+        args.min_confidence.unwrap_or(DEFAULT_MIN_CONFIDENCE),
+        keypoints_dir.map(|d| d.join(OVERLAY_DIR)).as_deref(),
+        quiet,
+    )?;
+    if let Some(dir) = keypoints_dir {
+        kp.write(dir)?;
+    }
+    // The frame rate was the folder's; the keypoints carry their times.
+    options.fps = None;
+    let times: Vec<f64> = kp.extraction.frames.iter().map(|f| f.time_s).collect();
+    let mut loaded = read_video_keypoints(path, kp.marker_set(), &options).map_err(|mut e| {
+        if let Some(t) = e.frame.and_then(|k| times.get(k)) {
+            e.message = format!(
+                "{} (frame {} is at {t:.3} s)",
+                e.message,
+                e.frame.unwrap_or(0)
+            );
+        }
+        Failure::from_input(e, spelling)
+    })?;
+    loaded.notes.splice(0..0, kp.describe());
+    Ok(loaded)
 }

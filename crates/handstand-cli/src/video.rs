@@ -1,0 +1,290 @@
+//! Video in (docs/VIDEO.md): a video file or a folder of numbered images becomes keypoints
+//! (BlazePose, `handstand-video`), which the one way in reads as a MediaPipe trial in
+//! pixels. `handstand keypoints` stops at the keypoints.
+
+use crate::failure::{io_failure, Failure};
+use crate::staging::stage;
+use clap::{Args, ValueEnum};
+use handstand_io::formats::keypoints::{choose_side, pixel_keypoints_set, SideChoice};
+use handstand_io::formats::markers::MarkerSet;
+use handstand_io::read::DEFAULT_MIN_CONFIDENCE;
+use handstand_pose::{LandmarkModel, PoseModels, Tracker, TrackerOptions};
+use handstand_video::extract::{extract, Extraction, OverlayFrames, OverlayOptions, StageTimes};
+use handstand_video::frames::Frames;
+use handstand_video::keypoints::keypoints_csv;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub use handstand_video::frames::is_video_input;
+
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelArg {
+    /// BlazePose's full landmark model (MediaPipe's model complexity 1).
+    Full,
+    /// The lite landmark model: faster, less precise.
+    Lite,
+}
+
+/// Options for video and image-frame input.
+#[derive(Args, Debug, Clone)]
+pub struct VideoArgs {
+    /// Video or image frames: the landmark model [default: full].
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+
+    /// Video or image frames: an overlay picture every N-th frame (1: every frame) [default:
+    /// one each 0.1 s].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub overlay_every: Option<u64>,
+}
+
+/// The outputs of a video's keypoints: the table, its summary and the overlay pictures.
+pub const KEYPOINTS_CSV: &str = "keypoints.csv";
+pub const KEYPOINTS_JSON: &str = "keypoints.json";
+pub const OVERLAY_DIR: &str = "overlay";
+
+/// What the keypoints of a video are, for the summary (keypoints.json).
+#[derive(serde::Serialize)]
+pub struct KeypointsSummary {
+    pub input: String,
+    pub model: &'static str,
+    pub width_px: usize,
+    pub height_px: usize,
+    pub frames: usize,
+    pub first_time_s: f64,
+    pub last_time_s: f64,
+    pub frames_with_person: usize,
+    /// Frames where the detector ran and found the person (the first, and after each loss).
+    pub frames_detected: usize,
+    /// The side that feeds the sagittal chain: right, left or mean.
+    pub side: Option<&'static str>,
+    pub side_reason: Option<String>,
+    pub overlay_pictures: usize,
+    /// Seconds per stage; `load_s` builds the networks.
+    pub load_s: f64,
+    pub stages: StageTimes,
+    pub total_s: f64,
+}
+
+/// A video's keypoints with what the summary says of them.
+pub struct VideoKeypoints {
+    pub extraction: Extraction,
+    pub summary: KeypointsSummary,
+    pub side: Option<SideChoice>,
+    /// The visibility at which a landmark counts as seen.
+    pub min_confidence: f64,
+}
+
+impl VideoKeypoints {
+    /// The marker set the one way in reads: the landmarks in pixels, at the frames' times.
+    pub fn marker_set(&self) -> MarkerSet {
+        let x = &self.extraction;
+        let mut set = pixel_keypoints_set(
+            x.frames.iter().map(|f| f.time_s).collect(),
+            x.landmark_frames(),
+            self.min_confidence,
+            format!(
+                "video: {} frames of {}x{} px, BlazePose ({} landmark model); a person in {} frames",
+                x.frames.len(),
+                x.width,
+                x.height,
+                self.summary.model,
+                self.summary.frames_with_person
+            ),
+        );
+        set.preferred_side = self.side.map(|c| (c.side, c.describe()));
+        set
+    }
+
+    /// Writes keypoints.csv and keypoints.json into `dir` (the overlay is already there).
+    pub fn write(&self, dir: &Path) -> Result<(), Failure> {
+        let csv = dir.join(KEYPOINTS_CSV);
+        let header = [
+            format!(
+                "handstand keypoints of {}: BlazePose {} landmark model, {}x{} px frames",
+                self.summary.input, self.summary.model, self.summary.width_px, self.summary.height_px
+            ),
+            "pixels of the frame (origin top left, y down); confidence = the landmark's visibility; empty cells: no person".to_string(),
+            "read back with: handstand analyze keypoints.csv --subject S.toml --out DIR --calibrate-from-subject (or --scale M_PER_PX)".to_string(),
+        ];
+        std::fs::write(&csv, keypoints_csv(&self.extraction.frames, &header))
+            .map_err(|e| io_failure(&csv, "write", e))?;
+        crate::analyze_cmd::write_summary(&dir.join(KEYPOINTS_JSON), &self.summary)
+    }
+
+    /// The summary's lines for a person.
+    pub fn describe(&self) -> Vec<String> {
+        let s = &self.summary;
+        vec![
+            format!(
+                "{}: {} frames ({:.3} s to {:.3} s), {}x{} px, BlazePose {} landmark model",
+                s.input, s.frames, s.first_time_s, s.last_time_s, s.width_px, s.height_px, s.model
+            ),
+            format!(
+                "a person in {} of {} frames; the detector found them in {} frame(s) (the first and after each loss)",
+                s.frames_with_person, s.frames, s.frames_detected
+            ),
+            s.side_reason.clone().unwrap_or_else(|| "side: none (no person)".into()),
+            format!(
+                "time: load {:.2} s, decode {:.2} s, pose {:.2} s ({:.1} frames/s), overlay {:.2} s ({} pictures), total {:.2} s",
+                s.load_s,
+                s.stages.decode_s,
+                s.stages.pose_s,
+                s.frames as f64 / s.stages.pose_s.max(1e-9),
+                s.stages.overlay_s,
+                s.overlay_pictures,
+                s.total_s
+            ),
+        ]
+    }
+}
+
+/// Finds the keypoints of the video or image folder `path` (`fps` for a folder), with
+/// overlay pictures in `overlay_dir` if given and a progress bar unless `quiet`; refuses a
+/// recording that is too short, has nobody, or a person too small (`Extraction::check`).
+/// Landmarks count as seen from `min_confidence` (visibility).
+pub fn video_keypoints(
+    path: &Path,
+    fps: Option<f64>,
+    video: &VideoArgs,
+    min_confidence: f64,
+    overlay_dir: Option<&Path>,
+    quiet: bool,
+) -> Result<VideoKeypoints, Failure> {
+    let started = Instant::now();
+    let fail = |e: handstand_video::VideoError| Failure(e.to_string());
+    let mut frames = Frames::open(path, fps).map_err(fail)?;
+    frames.prime().map_err(fail)?;
+    let (model, name) = match video.model.unwrap_or(ModelArg::Full) {
+        ModelArg::Full => (LandmarkModel::Full, "full"),
+        ModelArg::Lite => (LandmarkModel::Lite, "lite"),
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let models = PoseModels::load_with_threads(model, threads)
+        .map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+    let load_s = started.elapsed().as_secs_f64();
+    let mut tracker = Tracker::new(&models, TrackerOptions::default());
+    let overlay = overlay_dir.map(|dir| OverlayOptions {
+        dir: dir.to_path_buf(),
+        frames: video
+            .overlay_every
+            .map_or(OverlayFrames::Spaced, |n| OverlayFrames::Every(n as usize)),
+        min_confidence,
+    });
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(frames.len_hint().unwrap_or(0) as u64)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frames {per_sec} {elapsed} (eta {eta})",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let extraction = extract(
+        path,
+        &mut frames,
+        &mut tracker,
+        overlay.as_ref(),
+        &mut |done| {
+            if bar.length().is_some_and(|l| done as u64 > l) {
+                bar.set_length(done as u64);
+            }
+            bar.set_position(done as u64);
+        },
+    );
+    bar.finish_and_clear();
+    let extraction = extraction.map_err(fail)?;
+    extraction.check(min_confidence).map_err(fail)?;
+    let side = choose_side(&extraction.landmark_frames(), min_confidence);
+    let summary = KeypointsSummary {
+        input: path.display().to_string(),
+        model: name,
+        width_px: extraction.width,
+        height_px: extraction.height,
+        frames: extraction.frames.len(),
+        first_time_s: extraction.frames.first().map_or(0.0, |f| f.time_s),
+        last_time_s: extraction.frames.last().map_or(0.0, |f| f.time_s),
+        frames_with_person: extraction.frames_with_person(),
+        frames_detected: extraction.detections(),
+        side: side.map(|c| match c.side {
+            handstand_io::formats::markers::Side::Right => "right",
+            handstand_io::formats::markers::Side::Left => "left",
+            handstand_io::formats::markers::Side::Mean => "mean",
+        }),
+        side_reason: side.map(|c| c.describe()),
+        overlay_pictures: extraction.overlay_pictures,
+        load_s,
+        stages: extraction.times,
+        total_s: started.elapsed().as_secs_f64(),
+    };
+    Ok(VideoKeypoints {
+        extraction,
+        summary,
+        side,
+        min_confidence,
+    })
+}
+
+#[derive(Args, Debug, Clone)]
+#[command(after_help = "Examples:
+  handstand keypoints press.mp4 --out kp
+  handstand keypoints frames/ --fps 120 --out kp --model lite
+  handstand analyze kp/keypoints.csv --subject me.toml --out out --calibrate-from-subject
+
+Writes DIR/keypoints.csv (frame, time_s, then NAME_x_px, NAME_y_px, NAME_confidence for
+each of BlazePose's 33 landmarks), DIR/keypoints.json (the summary) and DIR/overlay/ (frames
+with the skeleton and the chain drawn). See docs/VIDEO.md.")]
+pub struct KeypointsArgs {
+    /// A video file (MP4, MOV, WebM, AVI, MKV, ...) or a folder of numbered PNG/JPEG frames.
+    pub input: PathBuf,
+
+    /// Output folder (created if missing).
+    #[arg(long, short)]
+    pub out: PathBuf,
+
+    /// Frame rate (frames/s) of a folder of image frames; a video has its own times.
+    #[arg(long)]
+    pub fps: Option<f64>,
+
+    #[command(flatten)]
+    pub video: VideoArgs,
+
+    /// Print nothing on success (and no progress bar).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `handstand keypoints`: only the keypoints, all or nothing.
+pub fn run_keypoints(args: &KeypointsArgs) -> Result<(), Failure> {
+    if !is_video_input(&args.input) {
+        return Err(Failure(format!(
+            "{}: not a video file or a folder of PNG/JPEG frames",
+            args.input.display()
+        )));
+    }
+    let staged = stage(&args.out)?;
+    let kp = video_keypoints(
+        &args.input,
+        args.fps,
+        &args.video,
+        DEFAULT_MIN_CONFIDENCE,
+        Some(&staged.dir().join(OVERLAY_DIR)),
+        args.quiet,
+    )?;
+    kp.write(staged.dir())?;
+    staged.commit()?;
+    if !args.quiet {
+        for line in kp.describe() {
+            println!("{line}");
+        }
+        println!(
+            "wrote {}, {} and {}/",
+            args.out.join(KEYPOINTS_CSV).display(),
+            args.out.join(KEYPOINTS_JSON).display(),
+            args.out.join(OVERLAY_DIR).display()
+        );
+    }
+    Ok(())
+}
