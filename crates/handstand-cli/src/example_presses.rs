@@ -50,6 +50,8 @@ pub struct ExampleGymnast {
     /// A failed press's hip extension: the hip within 5° of FP's this share of the time
     /// from GHJF to FP after GHJF (`None`: a completed press).
     pub hip_open_by: Option<f64>,
+    /// A failed press's lagging shoulder: at most this angle (degrees) until the hip is open.
+    pub shoulder_lag_deg: Option<f64>,
     /// Ripple on the trunk and leg angles: amplitude (degrees) and cycles over the press.
     pub fluctuation: (f64, f64),
     /// Largest horizontal CM offset from the wrist before GHJF (negative: behind) and after, m.
@@ -69,6 +71,9 @@ const GUESS_GHJF_SHOULDER_DEG: f64 = 110.0;
 /// Largest shift, in frames, of the planned times to meet Table 2's timing as the analysis
 /// detects it.
 const CALIBRATION_FRAMES: i32 = 8;
+/// Most designs of one press, each in the times moved by what the analysis of the last
+/// missed of Table 2's.
+const DESIGN_ROUNDS: usize = 3;
 
 pub const GYMNASTS: [ExampleGymnast; 5] = [
     ExampleGymnast {
@@ -81,6 +86,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         fp_deg: (178.0, 178.0),
         ghjf_hip_deg: 38.0,
         hip_open_by: None,
+        shoulder_lag_deg: None,
         fluctuation: (1.0, 8.0),
         cm_behind_m: -0.025,
         cm_front_m: 0.02,
@@ -96,6 +102,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         fp_deg: (177.0, 176.0),
         ghjf_hip_deg: 45.0,
         hip_open_by: None,
+        shoulder_lag_deg: None,
         fluctuation: (1.2, 7.5),
         cm_behind_m: -0.03,
         cm_front_m: 0.025,
@@ -111,6 +118,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         fp_deg: (179.0, 179.0),
         ghjf_hip_deg: 30.0,
         hip_open_by: None,
+        shoulder_lag_deg: None,
         fluctuation: (0.8, 7.0),
         cm_behind_m: -0.02,
         cm_front_m: 0.025,
@@ -126,6 +134,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         fp_deg: (176.0, 177.0),
         ghjf_hip_deg: 48.0,
         hip_open_by: None,
+        shoulder_lag_deg: None,
         fluctuation: (0.9, 5.0),
         cm_behind_m: -0.035,
         cm_front_m: 0.03,
@@ -141,6 +150,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         fp_deg: (130.0, 178.0),
         ghjf_hip_deg: 70.0,
         hip_open_by: Some(0.25),
+        shoulder_lag_deg: Some(100.0),
         fluctuation: (1.0, 4.5),
         cm_behind_m: -0.03,
         cm_front_m: 0.04,
@@ -163,11 +173,15 @@ impl ExampleGymnast {
             .map_err(|e| format!("{}: {e}", self.id))
     }
 
-    /// The design problem of this gymnast's press in Table 2's film time (module doc).
-    pub fn design_problem(&self) -> Result<DesignProblem, String> {
-        let d = f64::to_radians;
+    /// Table 2's film times: IP to FP and IP to GHJF, s.
+    fn paper_times_s(&self) -> (f64, f64) {
         let total = self.timing.total_time_s;
-        let tg = total * self.timing.share_before_ghjf();
+        (total, total * self.timing.share_before_ghjf())
+    }
+
+    /// The design problem of this gymnast's press in the given times (module doc).
+    pub fn design_problem(&self, total: f64, tg: f64) -> Result<DesignProblem, String> {
+        let d = f64::to_radians;
         Ok(DesignProblem {
             model: self.model()?,
             total_time_s: total,
@@ -179,6 +193,7 @@ impl ExampleGymnast {
             cm_behind_m: self.cm_behind_m.abs(),
             cm_front_m: self.cm_front_m,
             hip_open_by_s: self.hip_open_by.map(|f| tg + f * (total - tg)),
+            shoulder_lag_rad: self.shoulder_lag_deg.map(d),
         })
     }
 
@@ -226,20 +241,47 @@ impl ExampleGymnast {
         })
     }
 
+    /// IP to FP and IP to GHJF (s) as the default analysis (2 Hz) finds them in `trial`.
+    fn detected_times_s(&self, trial: &Trial) -> Result<Option<(f64, f64)>, String> {
+        let a = analyze(trial, &self.subject(), &AnalysisOptions::default())
+            .map_err(|e| format!("{}: {e}", self.id))?;
+        Ok(a.timing
+            .total_time_s
+            .zip(a.timing.pct_ip_to_ghjf)
+            .map(|(total, pct)| (total, total * pct / 100.0)))
+    }
+
     /// The digitized press: the designed press planned to Table 2's timing as the analysis
     /// finds it. The phase criteria (docs/PHASES.md) find IP, GHJF and FP on the filtered,
-    /// noisy coordinates, some frames off the designed start, pike and stop (the press
-    /// starts and stops gently into the noise); so the plan is retimed (its keys before and
-    /// after GHJF stretched uniformly) by whole frames, up to `CALIBRATION_FRAMES` either
-    /// way, nearest first, until the default analysis (2 Hz) finds the paper's times to
-    /// within half a frame; failing that, the plan found nearest.
+    /// noisy coordinates, off the designed start, pike and stop (the press starts and stops
+    /// gently into the noise). So the press is designed again in times moved by what the
+    /// analysis missed, up to `DESIGN_ROUNDS` times; then its plan is retimed (its keys
+    /// before and after GHJF stretched uniformly) by whole frames, up to
+    /// `CALIBRATION_FRAMES` either way, nearest first, until the analysis finds the paper's
+    /// times to within half a frame; failing that, the plan found nearest.
     pub fn trial(&self) -> Result<Trial, String> {
-        let problem = self.design_problem()?;
-        let design = DesignedPress::design(&problem).map_err(|e| format!("{}: {e}", self.id))?;
-        let plan = self.plan(&design)?;
-        let target = (problem.total_time_s, problem.ghjf_time_s);
-        let subject = self.subject();
+        let target = self.paper_times_s();
         let frame = 1.0 / FRAME_RATE_HZ;
+        let miss = |found: (f64, f64)| (target.0 - found.0).abs().max((target.1 - found.1).abs());
+        let mut times = target;
+        let mut plan = None;
+        for _ in 0..DESIGN_ROUNDS {
+            let problem = self.design_problem(times.0, times.1)?;
+            let design =
+                DesignedPress::design(&problem).map_err(|e| format!("{}: {e}", self.id))?;
+            let p = self.plan(&design)?;
+            let found = self.detected_times_s(&self.digitized(&p)?)?;
+            plan = Some((times, p));
+            match found {
+                Some(f) if miss(f) > 0.5 * frame => {
+                    times = (times.0 + target.0 - f.0, times.1 + target.1 - f.1)
+                }
+                _ => break,
+            }
+        }
+        let Some((planned_times, plan)) = plan else {
+            return Err(format!("{}: no design round", self.id));
+        };
         let n = CALIBRATION_FRAMES;
         let mut offsets: Vec<(i32, i32)> = (-n..=n)
             .flat_map(|a| (-n..=n).map(move |b| (a, b)))
@@ -247,16 +289,15 @@ impl ExampleGymnast {
         offsets.sort_by_key(|&(a, b)| (a.abs().max(b.abs()), a.abs() + b.abs()));
         let mut best: Option<(f64, Trial)> = None;
         for (dt, dg) in offsets {
-            let planned = (target.0 + dt as f64 * frame, target.1 + dg as f64 * frame);
+            let planned = (
+                planned_times.0 + dt as f64 * frame,
+                planned_times.1 + dg as f64 * frame,
+            );
             let trial = self.digitized(&plan.retimed(planned.0, planned.1 / planned.0))?;
-            let a = analyze(&trial, &subject, &AnalysisOptions::default())
-                .map_err(|e| format!("{}: {e}", self.id))?;
-            let (Some(total), Some(pct)) = (a.timing.total_time_s, a.timing.pct_ip_to_ghjf) else {
+            let Some(found) = self.detected_times_s(&trial)? else {
                 continue;
             };
-            let worst = (target.0 - total)
-                .abs()
-                .max((target.1 - total * pct / 100.0).abs());
+            let worst = miss(found);
             if best.as_ref().is_none_or(|b| worst < b.0) {
                 best = Some((worst, trial));
             }

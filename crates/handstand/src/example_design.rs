@@ -29,9 +29,10 @@
 //!   angular speed after GHJF below its peak before it; the legs' speed over 20-50 % of the
 //!   press within 15 % of its mean (the films: within 25 %, the rest left to the ripple),
 //!   and below their speed in the last quarter before 70 % of the press; the CM height never
-//!   falling; for a failed press (subject 5), the hip open to within 5° of FP's by a given
-//!   time after GHJF (the rapid, badly timed hip extension of Figure 8), and no penalty on
-//!   the torque after GHJF.
+//!   falling; the hip's curvature at t_g at least `GHJF_CURVATURE_RAD_S2` (a sharp pike);
+//!   for a failed press (subject 5), the hip open to within 5° of FP's by a given time
+//!   after GHJF while the shoulder lags below a given angle (the rapid, badly timed hip
+//!   extension of Figure 8), and no penalty on the torque after GHJF.
 //!
 //! Table 2's timing enters as T and t_g. The films' fluctuations and digitizing noise are
 //! added afterwards by the caller (`handstand make-examples`).
@@ -68,10 +69,12 @@ pub struct DesignProblem {
     /// A failed press's hip extension: the time (s from IP) by which the hip is within 5° of
     /// FP's. `None` for a completed press, whose torque after GHJF is penalized instead.
     pub hip_open_by_s: Option<f64>,
+    /// A failed press's lagging shoulder: at most this angle (rad) until the hip is open.
+    pub shoulder_lag_rad: Option<f64>,
 }
 
 /// Weight of the torque after GHJF, against the effort.
-const W_AFTER: f64 = 3.0;
+const W_AFTER: f64 = 10.0;
 /// Weight of the penalized constraints (their violations in rad, rad/s or m, scaled).
 const W_CONSTRAINT: f64 = 3.0e3;
 /// Samples of the design's integrals, per second.
@@ -83,6 +86,9 @@ const SPANS: (usize, usize) = (5, 8);
 /// The legs' speed over 20-50 % of the press within this share of its mean.
 const LEGS_STEADY: f64 = 0.15;
 const ITERATIONS: usize = 60;
+/// Least curvature of the hip angle at GHJF, rad/s²: a sharp smallest value, which the
+/// phase criteria find to a frame through the digitizing noise (a flat valley wanders).
+const GHJF_CURVATURE_RAD_S2: f64 = 3.0;
 
 /// A designed press: S(t) and H(t) as splines, the CM's planned offset, and its torque.
 #[derive(Clone, Debug, PartialEq)]
@@ -395,7 +401,11 @@ impl DesignedPress {
         let (tg, total) = (p.ghjf_time_s, p.total_time_s);
         let w = W_CONSTRAINT.sqrt() / (m.len() as f64).sqrt();
         let hinge = |v: f64| w * v.max(0.0);
-        let mut out = vec![W_CONSTRAINT.sqrt() * (self.angles(tg).1[0] - p.ghjf_hip_rad)];
+        let hip_g = self.angles(tg).1;
+        let mut out = vec![
+            W_CONSTRAINT.sqrt() * (hip_g[0] - p.ghjf_hip_rad),
+            W_CONSTRAINT.sqrt() * (GHJF_CURVATURE_RAD_S2 - hip_g[2]).max(0.0),
+        ];
         // Speeds: clockwise in a press.
         let trunk = |s: &DesignSample| -s.omega_rad_s[1];
         let legs = |s: &DesignSample| -s.omega_rad_s[2];
@@ -419,6 +429,13 @@ impl DesignedPress {
                         .filter(|s| s.time_s >= by)
                         .map(|s| hinge(p.fp_rad.1 - 5f64.to_radians() - s.hip_rad)),
                 );
+                if let Some(lag) = p.shoulder_lag_rad {
+                    out.extend(
+                        m.iter()
+                            .filter(|s| s.time_s <= by)
+                            .map(|s| hinge(s.shoulder_rad - lag)),
+                    );
+                }
             }
             None => {
                 let window: Vec<f64> = m
@@ -440,7 +457,7 @@ impl DesignedPress {
                 out.extend(
                     m.iter()
                         .filter(|s| s.time_s / total < 0.7)
-                        .map(|s| hinge(legs(s) - 0.9 * late_peak)),
+                        .map(|s| hinge(legs(s) - 0.8 * late_peak)),
                 );
             }
         }
@@ -518,6 +535,7 @@ mod tests {
             cm_behind_m: 0.025,
             cm_front_m: 0.02,
             hip_open_by_s: None,
+            shoulder_lag_rad: None,
         }
     }
 
