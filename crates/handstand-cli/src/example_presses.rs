@@ -73,7 +73,7 @@ const GUESS_GHJF_SHOULDER_DEG: f64 = 110.0;
 const CALIBRATION_FRAMES: i32 = 8;
 /// Most designs of one press, each in the times moved by what the analysis of the last
 /// missed of Table 2's.
-const DESIGN_ROUNDS: usize = 3;
+const DESIGN_ROUNDS: usize = 5;
 
 pub const GYMNASTS: [ExampleGymnast; 5] = [
     ExampleGymnast {
@@ -119,7 +119,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ghjf_hip_deg: 30.0,
         hip_open_by: None,
         shoulder_lag_deg: None,
-        fluctuation: (0.8, 7.0),
+        fluctuation: (1.0, 7.0),
         cm_behind_m: -0.02,
         cm_front_m: 0.025,
         seed: 3,
@@ -149,8 +149,8 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         ip_deg: (15.0, 100.0),
         fp_deg: (130.0, 178.0),
         ghjf_hip_deg: 70.0,
-        hip_open_by: Some(0.25),
-        shoulder_lag_deg: Some(100.0),
+        hip_open_by: Some(0.2),
+        shoulder_lag_deg: Some(95.0),
         fluctuation: (1.0, 4.5),
         cm_behind_m: -0.03,
         cm_front_m: 0.04,
@@ -264,23 +264,30 @@ impl ExampleGymnast {
         let frame = 1.0 / FRAME_RATE_HZ;
         let miss = |found: (f64, f64)| (target.0 - found.0).abs().max((target.1 - found.1).abs());
         let mut times = target;
-        let mut plan = None;
+        // The round whose analysis came nearest Table 2's times.
+        let mut nearest: Option<(f64, (f64, f64), PressPlan)> = None;
         for _ in 0..DESIGN_ROUNDS {
             let problem = self.design_problem(times.0, times.1)?;
             let design =
                 DesignedPress::design(&problem).map_err(|e| format!("{}: {e}", self.id))?;
             let p = self.plan(&design)?;
-            let found = self.detected_times_s(&self.digitized(&p)?)?;
-            plan = Some((times, p));
-            match found {
-                Some(f) if miss(f) > 0.5 * frame => {
-                    times = (times.0 + target.0 - f.0, times.1 + target.1 - f.1)
-                }
-                _ => break,
+            let Some(found) = self.detected_times_s(&self.digitized(&p)?)? else {
+                break;
+            };
+            let missed = miss(found);
+            if nearest.as_ref().is_none_or(|b| missed < b.0) {
+                nearest = Some((missed, times, p));
             }
+            if missed <= 0.5 * frame {
+                break;
+            }
+            times = (times.0 + target.0 - found.0, times.1 + target.1 - found.1);
         }
-        let Some((planned_times, plan)) = plan else {
-            return Err(format!("{}: no design round", self.id));
+        let Some((_, planned_times, plan)) = nearest else {
+            return Err(format!(
+                "{}: the analysis finds no press in its design",
+                self.id
+            ));
         };
         let n = CALIBRATION_FRAMES;
         let mut offsets: Vec<(i32, i32)> = (-n..=n)
