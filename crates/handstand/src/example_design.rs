@@ -86,8 +86,9 @@ const SPANS: (usize, usize) = (5, 8);
 /// The legs' speed over 20-50 % of the press within this share of its mean.
 const LEGS_STEADY: f64 = 0.15;
 const ITERATIONS: usize = 60;
-/// Extra weight of the CM's rise among the penalties.
-const CM_WEIGHT: f64 = 3.0;
+/// Extra weight of the CM's rise among the penalties: its dips are millimetres, so they
+/// count in decimetres, three times over.
+const CM_WEIGHT: f64 = 30.0;
 /// Least curvature of the hip angle at GHJF, rad/s²: a sharp smallest value, which the
 /// phase criteria find to a frame through the digitizing noise (a flat valley wanders).
 const GHJF_CURVATURE_RAD_S2: f64 = 3.0;
@@ -421,7 +422,6 @@ impl DesignedPress {
                 .filter(|s| s.time_s > tg)
                 .map(|s| hinge(trunk(s) - 0.9 * trunk_peak_before)),
         );
-        // The CM's rise weighs more: its dips are millimetres.
         for s in m.windows(2) {
             out.push(CM_WEIGHT * hinge(s[0].cm_y_m - s[1].cm_y_m));
         }
