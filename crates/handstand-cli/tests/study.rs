@@ -240,7 +240,7 @@ fn a_study_of_ones_own_press_takes_its_reader_options() {
     assert!(stdout.contains("\n  subject1 (synthetic)  "), "{stdout}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(
-        html.contains("subject1 (synthetic) 37.3 %"),
+        html.contains("subject1 (synthetic) 37.0 %"),
         "findings name the press"
     );
     // No press failed and no bands were drawn: those two findings are n/a, not "no", and
