@@ -100,7 +100,7 @@ pub const GYMNASTS: [ExampleGymnast; 5] = [
         timing: TABLE2[1].film,
         ip_deg: (8.0, 95.0),
         fp_deg: (177.0, 176.0),
-        ghjf_hip_deg: 45.0,
+        ghjf_hip_deg: 40.0,
         hip_open_by: None,
         shoulder_lag_deg: None,
         fluctuation: (1.2, 7.5),
