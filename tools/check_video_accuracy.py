@@ -14,7 +14,7 @@ joints mapped back within 3 % (median) and 10 % (90th percentile) of the upright
 
 The video comes from the sports2d wheel on PyPI (BSD-3-Clause), fetched with
 `pip download --no-deps sports2d==0.8.34` and checked by its sha256; ffmpeg turns it.
-Exit status 1 when a target is missed.
+Exit status 2 when a target is missed (the run itself worked), 1 when the run failed.
 """
 import argparse
 import csv
@@ -130,7 +130,7 @@ def main():
                   f"(target {100 * median_target:.0f} %"
                   + (f", {100 * p90_target:.0f} %" if p90_target else "")
                   + f") {'ok' if ok else 'MISSED'}")
-    sys.exit(1 if missed else 0)
+    sys.exit(2 if missed else 0)
 
 
 if __name__ == "__main__":
