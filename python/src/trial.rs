@@ -88,6 +88,7 @@ fn marker_set(time_s: Vec<f64>, coordinates: &[f64], unit: Unit) -> MarkerSet {
         locations: (0..n).map(Location::Frame).collect(),
         columns: vec![None; 4],
         time_s,
+        preferred_side: None,
     }
 }
 
