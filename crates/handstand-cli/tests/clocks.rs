@@ -127,6 +127,7 @@ fn dropped_rows_become_gaps_at_their_times() {
     // Rows of frames 100 and 101 deleted: the clock shows two missing frames, filled as a
     // gap; the later times keep their places.
     let (header, mut all) = rows(&example("subject1.csv"));
+    let recorded_frames = all.len();
     all.drain(100..102);
     let dir = scratch("clock_dropped");
     let got = analyze(&write(&dir, &header, &all), &dir.join("out"));
@@ -138,8 +139,13 @@ fn dropped_rows_become_gaps_at_their_times() {
         "{:?}",
         notes(&got)
     );
-    assert_eq!(got.frames, 223);
-    assert_eq!(got.phases.fp.unwrap().time_s, 6.46875);
+    // Every frame of the recording is back, and the press ends where the whole file's does.
+    let reference = analyze(&example("subject1.csv"), &scratch("clock_dropped_ref"));
+    assert_eq!(got.frames, recorded_frames);
+    assert_eq!(
+        got.phases.fp.unwrap().time_s,
+        reference.phases.fp.unwrap().time_s
+    );
     let gaps = &got.filled_gaps;
     assert_eq!(gaps.len(), 8, "{gaps:?}");
     assert_eq!(
