@@ -60,6 +60,17 @@ mod tests {
     use handstand_io::formats::keypoints::parse_pixel_keypoints_csv;
     use std::path::Path;
 
+    /// The pose crate names the landmarks it finds and the io crate the columns it reads;
+    /// neither may depend on the other (tract in io, I/O in the model), so the two lists are
+    /// held equal here, where both are seen.
+    #[test]
+    fn the_model_and_the_reader_name_the_landmarks_alike() {
+        assert_eq!(
+            handstand_pose::LANDMARK_NAMES,
+            handstand_io::formats::keypoints::MEDIAPIPE_33
+        );
+    }
+
     #[test]
     fn the_table_reads_back_through_handstands_reader() {
         let mut landmarks = [[0.0; 3]; 33];
