@@ -2,7 +2,7 @@
 """Stores the CasADi + Ipopt baseline's optimal presses as fixtures for the Rust tests.
 
 Runs ../shared/bench/ocp/optimal_press.py (the peer baseline of `handstand optimize`) on the
-case of its docstring and five others, and writes into crates/handstand/tests/fixtures/:
+case of its docstring and five others, at 48 knot spans (`--spans 48`), and writes into crates/handstand/tests/fixtures/:
 
   optimal_press_baseline.csv          one row per case: the problem, the baseline's best
                                       objective, J, peak |T_shoulder| in % of planche, the
@@ -25,7 +25,9 @@ ROOT = os.path.dirname(HERE)
 BASELINE = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "shared", "bench", "ocp", "optimal_press.py")
 OUT = os.path.join(ROOT, "crates", "handstand", "tests", "fixtures")
 
-BODY = dict(mass=65.0, lengths="0.60,0.55,0.90", time=5.5, ip_shoulder=10.0, ip_hip=90.0)
+# 48 knot spans: the baseline's transcription near the continuous optimum (its docstring:
+# J 0.5379 at 11 spans, 0.3828 at 20, 0.37145 at 48).
+BODY = dict(mass=65.0, lengths="0.60,0.55,0.90", time=5.5, ip_shoulder=10.0, ip_hip=90.0, spans=48)
 CASES = [
     ("docstring", dict(hip_min=35.0, ghjf_share=0.35, objective="effort")),
     ("hip_min_25", dict(hip_min=25.0, ghjf_share=0.35, objective="effort")),
@@ -78,11 +80,11 @@ def main():
         w = csv.writer(f, lineterminator="\n")
         w.writerow(["case", "mass_kg", "arms_m", "trunk_m", "legs_m", "time_s", "ip_shoulder_deg", "ip_hip_deg",
                     "hip_min_deg", "ghjf_share", "objective", "objective_value", "J_s", "peak_shoulder_pct_planche",
-                    "planche_torque_Nm", "converged_starts", "starts"])
+                    "planche_torque_Nm", "converged_starts", "starts", "spans"])
         for name, a, r in results:
             w.writerow([name, a["mass"], *a["lengths"].split(","), a["time"], a["ip_shoulder"], a["ip_hip"], a["hip_min"],
                         a["ghjf_share"], a["objective"], f"{r['objective_value']:.10g}", f"{r['cost']:.10g}",
-                        f"{r['peak_shoulder_pct_planche']:.8g}", f"{r['planche_torque_Nm']:.10g}", r["converged_starts"], r["starts"]])
+                        f"{r['peak_shoulder_pct_planche']:.8g}", f"{r['planche_torque_Nm']:.10g}", r["converged_starts"], r["starts"], a["spans"]])
     with open(os.path.join(OUT, "optimal_press_baseline_motion.csv"), "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(["time_s", "S_rad", "S_rad_s", "S_rad_s2", "H_rad", "H_rad_s", "H_rad_s2", "T_wrist_Nm", "T_shoulder_Nm", "T_hip_Nm"])

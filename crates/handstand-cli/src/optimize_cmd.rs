@@ -9,12 +9,14 @@ use clap::{Args, ValueEnum};
 use handstand::analysis::Analysis;
 use handstand::optimal_press::{
     optimize, GhjfShare, Objective, OptimalPress, PressProblem, SolverOptions, Transcription,
+    REFINEMENT_TOLERANCE, STARTS_AGREE,
 };
 use handstand::plausibility::{press_time_plausible, PLAUSIBLE_PRESS_TIME_S};
 use handstand::segments::BodyModel;
 use handstand_io::subject_toml::read_subject;
 use handstand_io::summary::{
-    ObjectiveSummary, OptimizationSummary, SolverSummary, Summary, SummaryContext,
+    ObjectiveSummary, OptimizationSummary, RefinementSummary, SolverSummary, Summary,
+    SummaryContext,
 };
 use handstand_io::InputError;
 use std::path::PathBuf;
@@ -75,11 +77,15 @@ pub struct OptimizeArgs {
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
 
-    /// Knot spans of the splines of S and H (the transcription's size; more is finer).
+    /// Knot spans of the splines of S and H (the transcription's size; more is finer). The
+    /// press is also solved on twice the spans: summary.json `solver.refinement` gives that
+    /// optimum and `solver.converged_to` how far apart the two are (a warning beyond 0.5 %).
     #[arg(long, default_value_t = Transcription::default().spans)]
     pub spans: usize,
 
-    /// Starting guesses solved; the best is kept and the spread of the converged reported.
+    /// Starting guesses solved (on a coarser transcription first); the best is kept, the
+    /// spread of the converged reported, and the starts that reached another optimum named
+    /// (summary.json `solver.differing_starts`, with a warning, even with --quiet).
     #[arg(long, default_value_t = SolverOptions::default().starts)]
     pub starts: usize,
 
@@ -90,7 +96,7 @@ pub struct OptimizeArgs {
     #[command(flatten)]
     pub input: AnalysisInputArgs,
 
-    /// Print nothing on success.
+    /// Print nothing on success but warnings (on stderr).
     #[arg(long, short)]
     pub quiet: bool,
 }
@@ -241,6 +247,7 @@ fn problem(args: &OptimizeArgs) -> Result<(PressProblem, Option<SummaryContext>)
     pb.objective = args.objective.objective();
     pb.transcription.spans = args.spans;
     pb.solver.starts = args.starts;
+    pb.solver.refine = true;
     Ok((pb, ctx))
 }
 
@@ -286,6 +293,11 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
     staged.commit()?;
     if !args.quiet {
         print_report(args, &pb, &press, &analysis, &summary, solve_s);
+    } else {
+        // Quiet still warns: a press that may not be the optimum is not a silent matter.
+        for w in &summary.warnings {
+            eprintln!("warning: {w}");
+        }
     }
     Ok(())
 }
@@ -318,14 +330,44 @@ pub fn write_press(
         name: press.objective.name().to_string(),
         value: press.objective_value,
     });
+    let r = &press.solver;
     s.solver = Some(SolverSummary {
-        converged: press.solver.converged,
-        converged_starts: press.solver.converged_starts,
-        iterations: press.solver.iterations,
+        converged: r.converged,
+        converged_starts: r.converged_starts,
+        converged_to: r
+            .refinement
+            .map(|f| f.relative_change(press.objective_value)),
+        differing_starts: r.differing_starts.clone(),
+        iterations: r.iterations,
+        kkt_residual: r.kkt_residual,
+        refinement: r
+            .refinement
+            .iter()
+            .map(|f| RefinementSummary {
+                spans: f.spans,
+                value: f.value,
+            })
+            .collect(),
         solve_s,
-        spread: press.solver.spread,
-        starts: press.solver.starts,
+        spans: pb.transcription.spans,
+        spread: r.spread,
+        starts: r.starts,
+        value: press.objective_value,
     });
+    if !r.differing_starts.is_empty() {
+        s.warnings.push(format!(
+            "starts {:?} of {} reached other local optima (objective more than {} relative above the best's): the press written is the best found, not proven the global optimum",
+            r.differing_starts, r.starts, STARTS_AGREE
+        ));
+    }
+    if let Some(f) = r.refinement {
+        if f.relative_change(press.objective_value) > REFINEMENT_TOLERANCE {
+            s.warnings.push(format!(
+                "the objective on {} spans ({:.5}) differs by {:.2} % from that on {} ({:.5}): the transcription is coarse for this press, try a larger --spans",
+                pb.transcription.spans, press.objective_value, 100.0 * f.relative_change(press.objective_value), f.spans, f.value
+            ));
+        }
+    }
     s.optimization = Some(OptimizationSummary {
         ghjf_share: press.ghjf_share,
         ghjf_share_free: matches!(pb.ghjf_share, GhjfShare::Free),
@@ -387,6 +429,17 @@ fn print_report(
         r.spread,
         solve_s
     );
+    if let Some(f) = r.refinement {
+        println!(
+            "  transcription: {} spans, {} {:.5}; on {} spans {:.5} ({:.2} % apart)",
+            pb.transcription.spans,
+            press.objective.name(),
+            press.objective_value,
+            f.spans,
+            f.value,
+            100.0 * f.relative_change(press.objective_value)
+        );
+    }
     for w in &summary.warnings {
         println!("  warning: {w}");
     }

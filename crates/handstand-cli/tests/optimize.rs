@@ -160,17 +160,35 @@ fn j_recomputed_from_the_output_is_the_objective() {
     // The trapezoid at 1 kHz against the solver's Gauss rule: both approximate the same
     // integral to about 1e-5 of it.
     assert!((j - reported).abs() <= 5e-5 * reported, "{j} vs {reported}");
-    // No worse than the baseline's 0.5106 (the fixture test in crates/handstand checks more).
-    assert!(reported < 0.5106 * 1.005, "{reported}");
+    // Within 0.5 % of the baseline's 0.37145 at 48 spans (the fixture test in crates/handstand
+    // checks more cases), and of this transcription on twice the spans, which the summary
+    // reports; every start reached it.
+    assert!(
+        reported > 0.37145 && reported < 0.37145 * 1.005,
+        "{reported}"
+    );
     let solver = s.solver.unwrap();
     assert!(solver.converged);
-    assert_eq!(solver.starts, 4);
-    assert!(solver.iterations > 0 && solver.spread >= 0.0 && solver.solve_s >= 0.0);
+    assert_eq!((solver.starts, solver.converged_starts), (4, 4));
+    assert!(solver.differing_starts.is_empty() && solver.spread < 1e-4 * reported);
+    assert_eq!((solver.spans, solver.value), (56, reported));
+    assert_eq!(solver.refinement.len(), 1);
+    let refined = &solver.refinement[0];
+    assert_eq!(refined.spans, 112);
+    assert!(refined.value < reported);
+    let change = solver.converged_to.unwrap();
+    assert!(
+        (change - (reported - refined.value) / refined.value).abs() < 1e-12 && change < 5e-3,
+        "{change}"
+    );
+    assert_eq!(solver.kkt_residual, None);
+    assert!(solver.iterations > 0 && solver.solve_s >= 0.0);
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
 }
 
 #[test]
 fn the_torques_written_are_newton_euler_on_the_motion_written() {
-    let (out, _) = docstring_case("optimize_newton_euler", &[]);
+    let (out, _) = docstring_case("optimize_newton_euler", &["--rate", "1000"]);
     let col = columns(&out.join("timeseries.csv"));
     let t = col("time_s");
     let theta: Vec<Vec<f64>> = ["theta1_deg", "theta2_deg", "theta3_deg"]
@@ -182,13 +200,22 @@ fn the_torques_written_are_newton_euler_on_the_motion_written() {
         .unwrap();
     let torque_cols = [col("T_wrist_Nm"), col("T_shoulder_Nm"), col("T_hip_Nm")];
     let force_y = col("F_wrist_y_N");
-    let dt = t[1] - t[0];
-    let mut worst: f64 = 0.0;
-    for k in 1..t.len() - 1 {
-        // Central differences of the written angles: O(dt²) ≈ 1e-4 of the accelerations,
-        // and the 1e-6 deg rounding adds 2e-4 rad/s².
-        let d1 = |i: usize| (theta[i][k + 1] - theta[i][k - 1]) / (2.0 * dt);
-        let d2 = |i: usize| (theta[i][k + 1] - 2.0 * theta[i][k] + theta[i][k - 1]) / (dt * dt);
+    // Central differences over 3 samples (3 ms): their truncation, h² / 12 times the fourth
+    // derivative, stays near 1e-3 rad/s² where the press starts fastest, and the angles'
+    // rounding to 1e-6 deg adds at most 4 x 1.7e-8 rad / h² = 8e-3 rad/s² (1 ms would make
+    // that 9 times larger).
+    // At GHJF the splines are C² (a triple knot): the jerk jumps, and differences across it
+    // are only O(h) accurate, so the samples within h of it are left out.
+    let s = 3;
+    let h = t[s] - t[0];
+    let t_g = summary(&out.join("summary.json"))
+        .optimization
+        .unwrap()
+        .ghjf_time_s;
+    let (mut worst, mut worst_force): (f64, f64) = (0.0, 0.0);
+    for k in (s..t.len() - s).filter(|&k| (t[k] - t_g).abs() > h + 1e-9) {
+        let d1 = |i: usize| (theta[i][k + s] - theta[i][k - s]) / (2.0 * h);
+        let d2 = |i: usize| (theta[i][k + s] - 2.0 * theta[i][k] + theta[i][k - s]) / (h * h);
         let (posture, motion) = chain_motion(
             &model,
             Vec2::ZERO,
@@ -200,11 +227,14 @@ fn the_torques_written_are_newton_euler_on_the_motion_written() {
         for j in 0..3 {
             worst = worst.max((loads[j].torque_nm - torque_cols[j][k]).abs());
         }
-        assert!((loads[0].force_n.y - force_y[k]).abs() < 0.5, "t {}", t[k]);
+        worst_force = worst_force.max((loads[0].force_n.y - force_y[k]).abs());
     }
-    // 0.1 N m is 0.04 % of the planche torque (264 N m); a torque from anything but these
-    // accelerations (a constant, a filtered or lagged motion) is off by newtons.
-    assert!(worst < 0.1, "largest difference {worst} N m");
+    // 0.5 N m is 0.2 % of the planche torque (264 N m), 0.5 N of the body's 640 N weight:
+    // the rounding above times the body's inertia about the wrist (about 60 kg m²) at most;
+    // a torque from anything but these accelerations (a constant, a filtered or lagged
+    // motion) is off by newton metres.
+    assert!(worst < 0.5, "largest difference {worst} N m");
+    assert!(worst_force < 0.5, "largest difference {worst_force} N");
 }
 
 #[test]
@@ -342,8 +372,12 @@ fn the_peak_objective_lowers_the_peak() {
             .peak_shoulder_pct_planche
             .abs()
     };
-    let objective = summary(&peak.join("summary.json")).objective.unwrap();
+    let s = summary(&peak.join("summary.json"));
+    let objective = s.objective.unwrap();
     assert_eq!(objective.name, "peak");
+    // The epigraph SQP's first-order optimality (about 2e-6 here).
+    let kkt = s.solver.unwrap().kkt_residual.unwrap();
+    assert!(kkt < 1e-4, "{kkt}");
     // The reported peak (largest over the check instants) is the largest over the samples
     // to the resolution of the check instants (8 per span).
     let value = objective.value - 1e-3 * objective.effort_J_s;

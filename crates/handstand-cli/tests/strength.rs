@@ -38,7 +38,7 @@ fn subject5_with_the_example_capacity_is_coordination() {
     let (film, best) = (s.film.max_utilisation, s.optimal.check.max_utilisation);
     assert!(film > 1.0 && best < 1.0, "film {film}, best {best}");
     // The study's answer for subject 5 is this one (`handstand::study::strength_answers`).
-    assert!((best - 0.6110).abs() < 5e-4, "best {best}");
+    assert!((best - 0.5942).abs() < 5e-4, "best {best}");
     assert!((film - 1.4020).abs() < 5e-4, "film {film}");
     let t = s.film.first_failure_time_from_ip_s.unwrap();
     let a = s.film.first_failure_shoulder_angle_deg.unwrap();
@@ -133,7 +133,7 @@ fn utilisation_columns_are_demand_over_capacity() {
 #[test]
 fn verdicts_on_constructed_capacities() {
     // With constant capacities the utilisation scales as 1 / capacity: the example's film
-    // peaks at ~1.40 and its best press at ~0.61 (subject5_with_the_example_capacity...).
+    // peaks at ~1.40 and its best press at ~0.59 (subject5_with_the_example_capacity...).
     let dir = scratch("strength_verdicts");
     let strong = dir.join("strong");
     std::fs::create_dir_all(&strong).unwrap();

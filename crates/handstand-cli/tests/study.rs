@@ -65,12 +65,12 @@ fn study_writes_every_file_it_promises() {
             && html.contains("Verdict: <b>coordination</b>"),
         "subject 5's verdict"
     );
-    // The same question `handstand strength` asks (strength.rs pins its 0.61 and 1.40), its
+    // The same question `handstand strength` asks (strength.rs pins its 0.59 and 1.40), its
     // times from IP.
     assert!(
         html.contains("the film needs up to 1.40 times its capacity")
             && html.contains("first beyond capacity at 1.66 s from IP")
-            && html.contains("in its time needs 0.61"),
+            && html.contains("in its time needs 0.59"),
         "subject 5's strength answer"
     );
     // Every finding applies (one press failed, the others completed): none is n/a, all are

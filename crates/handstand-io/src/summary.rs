@@ -239,10 +239,26 @@ pub struct OptimizationSummary {
 pub struct SolverSummary {
     pub converged: bool,
     pub converged_starts: usize,
+    /// `|value - refinement value| / refinement value`: the transcription's error, about.
+    pub converged_to: Option<f64>,
+    pub differing_starts: Vec<usize>,
     pub iterations: usize,
+    /// For a minimax objective: the KKT residual of its epigraph problem.
+    pub kkt_residual: Option<f64>,
+    pub refinement: Vec<RefinementSummary>,
     pub solve_s: f64,
+    pub spans: usize,
     pub spread: f64,
     pub starts: usize,
+    /// The objective's value at `spans`.
+    pub value: f64,
+}
+
+/// The optimum of the same problem on a finer transcription.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RefinementSummary {
+    pub spans: usize,
+    pub value: f64,
 }
 
 /// The `uncertainty` section of `analyze --uncertainty N`.

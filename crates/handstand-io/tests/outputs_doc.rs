@@ -175,10 +175,19 @@ fn populated() -> Summary {
     s.solver = Some(SolverSummary {
         converged: true,
         converged_starts: 4,
+        converged_to: Some(0.004),
+        differing_starts: vec![2],
         iterations: 53,
+        kkt_residual: Some(1e-9),
+        refinement: vec![RefinementSummary {
+            spans: 112,
+            value: 0.37,
+        }],
         solve_s: 0.9,
+        spans: 56,
         spread: 0.1,
         starts: 4,
+        value: 0.3715,
     });
     s
 }

@@ -3,7 +3,7 @@
 //! Run: `cargo bench -p handstand --bench optimal_press` (see docs/BENCHMARKS.md).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use handstand::optimal_press::{optimize, GhjfShare, PressProblem};
+use handstand::optimal_press::{optimize, GhjfShare, Objective, PressProblem};
 use handstand::segments::{dempster, Subject};
 
 fn bench(c: &mut Criterion) {
@@ -26,6 +26,16 @@ fn bench(c: &mut Criterion) {
     one.solver.starts = 1;
     g.bench_function("docstring_case_1_start", |b| {
         b.iter(|| optimize(black_box(&one)).unwrap().effort)
+    });
+    let mut refined = pb.clone();
+    refined.solver.refine = true;
+    g.bench_function("docstring_case_4_starts_and_refinement", |b| {
+        b.iter(|| optimize(black_box(&refined)).unwrap().effort)
+    });
+    let mut peak = pb.clone();
+    peak.objective = Objective::PeakShoulder;
+    g.bench_function("docstring_case_peak", |b| {
+        b.iter(|| optimize(black_box(&peak)).unwrap().objective_value)
     });
     g.finish();
 }

@@ -258,7 +258,7 @@ impl DesignedPress {
                     })
                     .collect();
                 // A QP that cycles under rounding is retried with more damping.
-                let Ok(step) = qp::solve(&gm, &c, &step_rows, vec![0.0; unknowns], &[]) else {
+                let Ok(step) = qp::solve_v1(&gm, &c, &step_rows, vec![0.0; unknowns], &[]) else {
                     mu *= 10.0;
                     continue;
                 };

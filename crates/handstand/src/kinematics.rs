@@ -80,24 +80,46 @@ pub fn chain_motion(
     omega: [f64; 3],
     alpha: [f64; 3],
 ) -> (Posture, [LinkMotion; 3]) {
-    let lengths = model.links.map(|l| l.length_m);
-    let posture = Posture::from_angles(wrist, theta, lengths);
-    let accel_along = |j: usize, d: f64| {
-        let r = Vec2::from_angle(theta[j]) * d;
-        Vec2::new(-r.y, r.x) * alpha[j] - r * omega[j].powi(2)
-    };
-    let mut joint_accel = Vec2::ZERO;
-    let motion = [0, 1, 2].map(|i| {
-        let l = &model.links[i];
-        let m = LinkMotion {
-            com: link_center_of_mass(model, &posture, i),
-            com_accel: joint_accel + accel_along(i, l.com_m),
-            alpha_rad_s2: alpha[i],
+    let pose = ChainPose::new(model, wrist, theta);
+    let motion = pose.motion(model, omega, alpha);
+    (pose.posture, motion)
+}
+
+/// A chain's posture with its links' unit vectors, for `chain_motion` at many rates and
+/// accelerations in one posture (the optimal press): the sines and cosines once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChainPose {
+    pub posture: Posture,
+    unit: [Vec2; 3],
+}
+
+impl ChainPose {
+    pub fn new(model: &BodyModel, wrist: Vec2, theta: [f64; 3]) -> Self {
+        let unit = theta.map(Vec2::from_angle);
+        ChainPose {
+            posture: Posture::from_directions(wrist, unit, model.links.map(|l| l.length_m)),
+            unit,
+        }
+    }
+
+    /// The links' motion for segment angular velocities and accelerations (`chain_motion`).
+    pub fn motion(&self, model: &BodyModel, omega: [f64; 3], alpha: [f64; 3]) -> [LinkMotion; 3] {
+        let accel_along = |j: usize, d: f64| {
+            let r = self.unit[j] * d;
+            Vec2::new(-r.y, r.x) * alpha[j] - r * omega[j].powi(2)
         };
-        joint_accel += accel_along(i, l.length_m);
-        m
-    });
-    (posture, motion)
+        let mut joint_accel = Vec2::ZERO;
+        [0, 1, 2].map(|i| {
+            let l = &model.links[i];
+            let m = LinkMotion {
+                com: link_center_of_mass(model, &self.posture, i),
+                com_accel: joint_accel + accel_along(i, l.com_m),
+                alpha_rad_s2: alpha[i],
+            };
+            joint_accel += accel_along(i, l.length_m);
+            m
+        })
+    }
 }
 
 #[cfg(test)]

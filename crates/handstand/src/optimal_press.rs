@@ -16,19 +16,23 @@
 //! **Transcription.** S and H are clamped quintic B-splines (`spline`) whose knot vector
 //! has `spans` uniform spans, divided between [0, t_g] and [t_g, T] in proportion, and t_g
 //! as a triple knot (C² there, so torques stay continuous). The first and last three control
-//! points are fixed: rest with zero acceleration at both ends. The constraints are imposed
-//! on the control points, where a B-spline's convex-hull property makes them hold at EVERY
-//! instant, not only at grid points: S's control points non-decreasing (then S' >= 0 and
-//! S <= 180°), H's non-increasing up to t_g and non-decreasing after (the derivative of a
-//! B-spline is a B-spline whose coefficients are the control point differences; the two
-//! differences whose derivative basis functions straddle t_g are zero, so those control
-//! points are one unknown), and that shared unknown, H's smallest control point, at least
-//! H_min. Every constraint is linear in the unknowns. The effort integral is a 4-point
-//! Gauss-Legendre rule on each knot span; the peak is taken over `check_points_per_span`
-//! evenly spaced instants of each span.
+//! points are fixed: rest with zero acceleration at both ends. One of H's control points
+//! around t_g is tied to its neighbours so that H'(t_g) = 0 exactly (H closes, then opens).
+//! The constraints are imposed on control points, where a B-spline's convex-hull property
+//! makes them hold at EVERY instant, not only at grid points: S's non-decreasing (then
+//! S' >= 0 and S <= 180°); H's, on its knots with t_g inserted to multiplicity 5 (Boehm's
+//! insertion, linear in the unknowns; the spline is unchanged), non-increasing up to the
+//! point that is H(t_g), non-decreasing after, and that point at least H_min. Split so, the
+//! rows ask nothing at GHJF beyond H'(t_g) = 0: on H's own control points, the derivative's
+//! two basis functions that straddle t_g would have to vanish, which holds H flat over
+//! spans around the deepest pike (the earlier transcription; 15 % above the optimum at 20
+//! spans). Every constraint is linear. The effort integral is a 4-point Gauss-Legendre rule
+//! on each knot span; the peak is taken over `check_points_per_span` evenly spaced instants
+//! of each span. The default 56 spans are within 0.5 % of twice as many on the baseline's
+//! cases (`SolverOptions::refine` solves there too and `SolverReport::refinement` says).
 //!
 //! **Solver.** Torques come from the project's own model: `balance::balance_wrist_angle`
-//! for theta1, `kinematics::chain_motion` for the link motions (theta1' and theta1'' make the
+//! for theta1, `kinematics::ChainPose` for the link motions (theta1' and theta1'' make the
 //! CM's horizontal velocity and acceleration zero, both affine in them), and
 //! `inverse_dynamics`. Their derivatives with respect to (S, S', S'', H, H', H'') are exact
 //! differences for the rates and accelerations (the torques are quadratic in the rates and
@@ -38,12 +42,18 @@
 //! Hessian: each step a convex QP (`qp`, a primal active-set method) with the linear
 //! constraints exactly, a backtracking (Armijo) line search on J; every iterate is
 //! feasible, since the constraints are linear. The minimax objectives (peak, peak-flexion,
-//! utilisation) are solved from the effort optimum by continuation on a log-sum-exp
-//! envelope of the values at the check instants (`solve_minimax`), each stage by the same
-//! SQP, with a Gauss-Newton-like Hessian (the covariance of the values' gradients). Several starts (different depths of pike and timings of the shoulder) are
-//! solved; the best is kept and the spread of the converged objectives reported. A `Free`
-//! share is found by an outer one-dimensional search: a coarse scan of shares with one start,
-//! then golden-section refinement around the best, then all starts at the share found.
+//! utilisation) are solved from the effort optimum as epigraph problems, a slack z and one
+//! row `v_k <= z` per check value, by a trust-region SQP (`solve_minimax`), which reports
+//! its KKT residual.
+//!
+//! **Starts and continuation.** The starts (different depths of pike and timings of the
+//! shoulder) are solved on a coarse transcription (half the spans, at least `COARSE_SPANS`),
+//! where they are cheap and, from 24 spans on, reach the same optimum on the baseline's
+//! cases (below, coarse transcriptions have several); the distinct coarse optima are carried
+//! to the full spans and solved there. The best is kept, the spread reported and the starts
+//! that reached another optimum named. A `Free` share is found by an outer one-dimensional
+//! search on the coarse transcription: a scan of shares with one start, then golden-section
+//! refinement around the best, then all starts at the share found.
 
 pub(crate) mod qp;
 pub(crate) mod spline;
@@ -52,13 +62,14 @@ use crate::analysis::{analyze_exact, Analysis, AnalysisError, Trial};
 use crate::balance::{balance_wrist_angle, planche_torque_nm};
 use crate::center_of_mass::center_of_mass;
 use crate::inverse_dynamics::{inverse_dynamics, JointLoads};
-use crate::kinematics::{chain_motion, Kinematics, LinkMotion};
+use crate::kinematics::{ChainPose, Kinematics, LinkMotion};
 use crate::phases::PhaseOptions;
 use crate::posture::{segment_angles_from_joints, Posture};
 use crate::segments::{BodyModel, Subject};
 use crate::strength::{Capacities, Direction, JointState};
 use crate::vec2::Vec2;
 use qp::Row;
+use rayon::prelude::*;
 use spline::{Knots, DEGREE};
 use std::f64::consts::PI;
 use std::fmt;
@@ -177,7 +188,7 @@ pub struct Transcription {
 impl Default for Transcription {
     fn default() -> Self {
         Transcription {
-            spans: 20,
+            spans: 56,
             check_points_per_span: 8,
         }
     }
@@ -192,6 +203,9 @@ pub struct SolverOptions {
     pub max_iterations: usize,
     /// Converged when a step's predicted decrease is below this times (1 + objective).
     pub tolerance: f64,
+    /// Also solve on twice the spans, from the optimum, to report the transcription's error
+    /// (`SolverReport::refinement`).
+    pub refine: bool,
 }
 
 impl Default for SolverOptions {
@@ -200,6 +214,7 @@ impl Default for SolverOptions {
             starts: 4,
             max_iterations: 300,
             tolerance: 1e-10,
+            refine: false,
         }
     }
 }
@@ -358,16 +373,18 @@ impl PressState {
 /// above the wrist (positive: it is straight above).
 struct Pose {
     theta: [f64; 3],
+    chain: ChainPose,
     cm_height_m: f64,
 }
 
 fn balanced_pose(model: &BodyModel, shoulder: f64, hip: f64) -> Option<Pose> {
     let theta1 = balance_wrist_angle(model, shoulder, hip)?;
     let theta = segment_angles_from_joints(theta1, shoulder, hip);
-    let posture = Posture::from_angles(Vec2::ZERO, theta, model.links.map(|l| l.length_m));
+    let chain = ChainPose::new(model, Vec2::ZERO, theta);
     Some(Pose {
         theta,
-        cm_height_m: center_of_mass(model, &posture).y,
+        chain,
+        cm_height_m: center_of_mass(model, &chain.posture).y,
     })
 }
 
@@ -390,21 +407,21 @@ fn cm_accel_x(model: &BodyModel, links: &[LinkMotion; 3]) -> f64 {
 /// `omega1 = a_x(0, -s) / y_cm` and `alpha1 = a_x(omega, (0, -a2, -a3)) / y_cm`.
 fn press_state(model: &BodyModel, pose: &Pose, rates: [f64; 4]) -> PressState {
     let [sd, sdd, hd, hdd] = rates;
-    let th = pose.theta;
-    let (_, tangential) = chain_motion(model, Vec2::ZERO, th, [0.0; 3], [0.0, -sd, -sd - hd]);
+    let chain = &pose.chain;
+    let tangential = chain.motion(model, [0.0; 3], [0.0, -sd, -sd - hd]);
     let w1 = cm_accel_x(model, &tangential) / pose.cm_height_m;
     let omega = [w1, w1 - sd, w1 - sd - hd];
-    let (_, without) = chain_motion(model, Vec2::ZERO, th, omega, [0.0, -sdd, -sdd - hdd]);
+    let without = chain.motion(model, omega, [0.0, -sdd, -sdd - hdd]);
     let a1 = cm_accel_x(model, &without) / pose.cm_height_m;
     let alpha = [a1, a1 - sdd, a1 - sdd - hdd];
-    let (posture, links) = chain_motion(model, Vec2::ZERO, th, omega, alpha);
+    let links = chain.motion(model, omega, alpha);
     PressState {
-        theta_rad: th,
+        theta_rad: pose.theta,
         omega_rad_s: omega,
         alpha_rad_s2: alpha,
-        posture,
+        posture: chain.posture,
         links,
-        loads: inverse_dynamics(model, &posture, &links),
+        loads: inverse_dynamics(model, &chain.posture, &links),
     }
 }
 
@@ -462,11 +479,32 @@ fn torque_jacobian(model: &BodyModel, u: &Local) -> Option<([f64; 3], [[f64; 6];
     Some((tau, jac))
 }
 
-/// A control point: fixed, or one of the unknowns.
+/// A control point: fixed, one of the unknowns, or tied to two of them (an affine function:
+/// the hip point that makes H'(t_g) = 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Slot {
     Fixed(f64),
     Unknown(usize),
+    Tied {
+        constant: f64,
+        terms: [(usize, f64); 2],
+    },
+}
+
+impl Slot {
+    /// `(constant, [(unknown, weight)])`: the control point is `constant + sum weight p_u`.
+    fn affine(&self) -> (f64, Vec<(usize, f64)>) {
+        match *self {
+            Slot::Fixed(v) => (v, vec![]),
+            Slot::Unknown(u) => (0.0, vec![(u, 1.0)]),
+            Slot::Tied { constant, terms } => (constant, terms.to_vec()),
+        }
+    }
+
+    fn value(&self, p: &[f64]) -> f64 {
+        let (c, terms) = self.affine();
+        c + terms.iter().map(|&(u, w)| w * p[u]).sum::<f64>()
+    }
 }
 
 /// One instant of the transcription: its weight in the effort integral (0 for check
@@ -515,8 +553,11 @@ const GAUSS_4: [(f64, f64); 4] = [
 ];
 
 /// The transcribed problem at one GHJF share.
+#[derive(Clone)]
 struct Transcribed {
     knots: Knots,
+    t_g: f64,
+    hip_min_rad: f64,
     slots: [Vec<Slot>; 2],
     unknowns: usize,
     rows: Vec<Row>,
@@ -524,11 +565,45 @@ struct Transcribed {
     checks: Vec<Instant>,
 }
 
+/// Makes H'(t_g) = 0 hold exactly (H closes up to GHJF and opens after, and is C² there):
+/// the control point with the largest weight in H'(t_g) that is an unknown becomes the
+/// affine function of the others that zeroes it. The unknown it was is left unused (the
+/// Gauss-Newton Hessian is regularized). None when the points are all fixed.
+fn tie_hip_rate_at_ghjf(knots: &Knots, t_g: f64, hip: &mut [Slot]) -> Option<()> {
+    let b = knots.basis(t_g);
+    let weights: Vec<(usize, f64)> = (0..=DEGREE)
+        .map(|j| (b.first + j, b.ders[1][j]))
+        .filter(|&(_, w)| w.abs() > 1e-12 * b.ders[1].iter().map(|x| x.abs()).sum::<f64>())
+        .collect();
+    let &(tied, wt) = weights
+        .iter()
+        .filter(|(k, _)| matches!(hip[*k], Slot::Unknown(_)))
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+    let mut constant = 0.0;
+    let mut terms = [(0, 0.0); 2];
+    let mut next = 0;
+    for &(k, w) in &weights {
+        if k == tied {
+            continue;
+        }
+        let (c, unknowns) = hip[k].affine();
+        constant -= w / wt * c;
+        for (u, x) in unknowns {
+            *terms.get_mut(next)? = (u, -w / wt * x);
+            next += 1;
+        }
+    }
+    hip[tied] = Slot::Tied { constant, terms };
+    Some(())
+}
+
+/// An affine function of the unknowns: `sum coef * slot`.
+type Affine = Vec<(Slot, f64)>;
+
 impl Transcribed {
-    fn new(pb: &PressProblem, share: f64) -> Result<Self, OptimizeError> {
+    fn new(pb: &PressProblem, share: f64, spans: usize) -> Result<Self, OptimizeError> {
         let total = pb.time_s;
         let t_g = share * total;
-        let spans = pb.transcription.spans;
         let before =
             ((spans as f64 * share).round() as usize).clamp(1, spans.saturating_sub(1).max(1));
         let after = spans.saturating_sub(before);
@@ -537,179 +612,260 @@ impl Transcribed {
         }
         let knots = Knots::with_triple_knot(t_g, total, before, after);
         let n = knots.len();
-        let fixed = |k: usize, first: f64, last: f64| {
-            if k < 3 {
-                Some(first)
-            } else if k >= n - 3 {
-                Some(last)
-            } else {
-                None
-            }
-        };
-        let (s0, h0) = (pb.ip_shoulder_rad, pb.ip_hip_rad);
         let mut next = 0;
-        let shoulder: Vec<Slot> = (0..n)
-            .map(|k| match fixed(k, s0, PI) {
-                Some(v) => Slot::Fixed(v),
-                None => {
-                    next += 1;
-                    Slot::Unknown(next - 1)
-                }
-            })
-            .collect();
-        // H: the difference between control points k and k+1 scales the derivative's basis
-        // function on [t_{k+1}, t_{k+DEGREE+1}]: before t_g it must be <= 0, after >= 0, and
-        // across t_g zero, which ties the two points to one unknown.
-        let t = &knots.t;
-        let side = |k: usize| {
-            if t[k + DEGREE + 1] <= t_g {
-                std::cmp::Ordering::Less
-            } else if t[k + 1] >= t_g {
-                std::cmp::Ordering::Greater
-            } else {
-                std::cmp::Ordering::Equal
-            }
-        };
-        let mut hip: Vec<Slot> = Vec::with_capacity(n);
-        let mut ghjf_unknown = None;
-        for k in 0..n {
-            let slot = match fixed(k, h0, PI) {
-                Some(v) => Slot::Fixed(v),
-                None if k > 0 && side(k - 1) == std::cmp::Ordering::Equal => match hip[k - 1] {
-                    Slot::Unknown(u) => Slot::Unknown(u),
-                    Slot::Fixed(_) => return Err(OptimizeError::TranscriptionTooSmall { spans }),
-                },
-                None => {
-                    next += 1;
-                    Slot::Unknown(next - 1)
-                }
-            };
-            if k > 0 && side(k - 1) == std::cmp::Ordering::Equal {
-                if matches!(slot, Slot::Fixed(_)) {
-                    return Err(OptimizeError::TranscriptionTooSmall { spans });
-                }
-                if let Slot::Unknown(u) = slot {
-                    ghjf_unknown = Some(u);
-                }
-            }
-            hip.push(slot);
-        }
-        let ghjf_unknown = ghjf_unknown.ok_or(OptimizeError::TranscriptionTooSmall { spans })?;
-
-        // Rows: coef_a * (slot a) + coef_b * (slot b) <= 0, fixed slots moved to the bound.
-        let mut rows = Vec::new();
-        let mut push = |terms: [(Slot, f64); 2]| {
-            let mut row = Row {
-                idx: vec![],
-                coef: vec![],
-                bound: 0.0,
-            };
-            for (slot, c) in terms {
-                match slot {
-                    Slot::Fixed(v) => row.bound -= c * v,
-                    Slot::Unknown(u) => match row.idx.iter().position(|&i| i == u) {
-                        Some(at) => row.coef[at] += c,
-                        None => {
-                            row.idx.push(u);
-                            row.coef.push(c);
-                        }
-                    },
-                }
-            }
-            row.coef.retain(|c| *c != 0.0);
-            if !row.coef.is_empty() {
-                rows.push(row);
-            }
-        };
-        for k in 0..n - 1 {
-            // S_k - S_{k+1} <= 0.
-            push([(shoulder[k], 1.0), (shoulder[k + 1], -1.0)]);
-            match side(k) {
-                std::cmp::Ordering::Less => push([(hip[k + 1], 1.0), (hip[k], -1.0)]),
-                std::cmp::Ordering::Greater => push([(hip[k], 1.0), (hip[k + 1], -1.0)]),
-                std::cmp::Ordering::Equal => {}
-            }
-        }
-        rows.push(Row {
-            idx: vec![ghjf_unknown],
-            coef: vec![-1.0],
-            bound: -pb.hip_min_rad,
-        });
-
-        let slots = [shoulder, hip];
-        let instant = |x: f64, weight: f64| {
-            let b = knots.basis(x);
-            let mut inst = Instant {
-                weight,
-                base: [0.0; 6],
-                terms: Vec::with_capacity(12),
-            };
-            for (a, slots) in slots.iter().enumerate() {
-                for j in 0..=DEGREE {
-                    let n3 = [b.ders[0][j], b.ders[1][j], b.ders[2][j]];
-                    match slots[b.first + j] {
-                        Slot::Fixed(v) => (0..3).for_each(|d| inst.base[3 * a + d] += n3[d] * v),
-                        Slot::Unknown(u) => inst.terms.push((u, 3 * a, n3)),
+        let mut spline = |first: f64, last: f64| -> Vec<Slot> {
+            (0..n)
+                .map(|k| {
+                    if k < 3 {
+                        Slot::Fixed(first)
+                    } else if k >= n - 3 {
+                        Slot::Fixed(last)
+                    } else {
+                        next += 1;
+                        Slot::Unknown(next - 1)
                     }
-                }
-            }
-            inst
+                })
+                .collect()
         };
-        let spans_list = knots.spans();
-        let quadrature = spans_list
+        let mut slots = [spline(pb.ip_shoulder_rad, PI), spline(pb.ip_hip_rad, PI)];
+        tie_hip_rate_at_ghjf(&knots, t_g, &mut slots[1])
+            .ok_or(OptimizeError::TranscriptionTooSmall { spans })?;
+        let mut tr = Transcribed {
+            knots,
+            t_g,
+            hip_min_rad: pb.hip_min_rad,
+            slots,
+            unknowns: next,
+            rows: Vec::new(),
+            quadrature: Vec::new(),
+            checks: Vec::new(),
+        };
+        // S: control points non-decreasing.
+        let (shoulder, _) = tr.control_polygon(0, &[]);
+        for w in shoulder.windows(2) {
+            tr.push_row(&w[0], &w[1]);
+        }
+        // H: on its knots with t_g inserted twice more (DEGREE times in all), where H's
+        // control points split at the one that is H(t_g): non-increasing up to it and
+        // non-decreasing after, and that one at least H_min.
+        let (hip, at_ghjf) = tr.control_polygon(1, &[t_g; DEGREE - 3]);
+        for (k, w) in hip.windows(2).enumerate() {
+            if k < at_ghjf {
+                tr.push_row(&w[1], &w[0]);
+            } else {
+                tr.push_row(&w[0], &w[1]);
+            }
+        }
+        tr.push_row(&vec![(Slot::Fixed(pb.hip_min_rad), 1.0)], &hip[at_ghjf]);
+
+        let spans_list = tr.knots.spans();
+        tr.quadrature = spans_list
             .iter()
             .flat_map(|&(a, b)| {
                 GAUSS_4.map(|(x, w)| (0.5 * (a + b) + 0.5 * (b - a) * x, 0.5 * (b - a) * w))
             })
-            .map(|(x, w)| instant(x, w))
+            .map(|(x, w)| tr.instant(x, w))
             .collect();
-        let m = pb.transcription.check_points_per_span.max(1);
+        let c = pb.transcription.check_points_per_span.max(1);
         let mut checks: Vec<Instant> = spans_list
             .iter()
-            .flat_map(|&(a, b)| (0..m).map(move |j| a + (b - a) * j as f64 / m as f64))
-            .map(|x| instant(x, 0.0))
+            .flat_map(|&(a, b)| (0..c).map(move |j| a + (b - a) * j as f64 / c as f64))
+            .map(|x| tr.instant(x, 0.0))
             .collect();
-        checks.push(instant(total, 0.0));
-        Ok(Transcribed {
-            knots,
-            slots,
-            unknowns: next,
-            rows,
-            quadrature,
-            checks,
-        })
+        checks.push(tr.instant(total, 0.0));
+        tr.checks = checks;
+        Ok(tr)
+    }
+
+    /// The control points of spline `spline` (0 S, 1 H) on its knots with `insert` added, as
+    /// affine functions of the unknowns (Boehm's knot insertion is linear in the control
+    /// points), and the index of the point with the largest basis function at t_g (H(t_g)
+    /// itself when t_g is in the knots DEGREE times).
+    ///
+    /// By the convex hull property, constraints on these points hold at every instant. On
+    /// H's own points they would ask much more than the constraint on the curve at GHJF: the derivative's two basis functions that straddle t_g would have to vanish, so
+    /// H would stay flat over spans around its deepest pike. Split at t_g, the points only
+    /// ask H'(t_g) = 0, which H closing then opening (and C² there) asks anyway.
+    fn control_polygon(&self, spline: usize, insert: &[f64]) -> (Vec<Affine>, usize) {
+        let mut t = self.knots.t.clone();
+        t.extend_from_slice(insert);
+        t.sort_by(f64::total_cmp);
+        let finer = Knots { t };
+        let n = self.knots.len();
+        let columns: Vec<Vec<f64>> = (0..n)
+            .map(|k| {
+                let mut e = vec![0.0; n];
+                e[k] = 1.0;
+                self.knots.refine(&e, &finer)
+            })
+            .collect();
+        let points = (0..finer.len())
+            .map(|i| {
+                (0..n)
+                    .filter(|&k| columns[k][i] != 0.0)
+                    .map(|k| (self.slots[spline][k], columns[k][i]))
+                    .collect()
+            })
+            .collect();
+        let b = finer.basis(self.t_g);
+        let at_ghjf = (0..=DEGREE)
+            .max_by(|&i, &j| b.ders[0][i].total_cmp(&b.ders[0][j]))
+            .map_or(0, |i| b.first + i);
+        (points, at_ghjf)
+    }
+
+    /// Adds the row `lower <= upper`, the fixed control points moved to the bound; a row with
+    /// no unknown left (between fixed points) is dropped.
+    fn push_row(&mut self, lower: &Affine, upper: &Affine) {
+        let mut row = Row {
+            idx: vec![],
+            coef: vec![],
+            bound: 0.0,
+        };
+        let terms = lower
+            .iter()
+            .copied()
+            .chain(upper.iter().map(|&(s, c)| (s, -c)));
+        // Coefficients that cancel to rounding are dropped: their scale is the terms'.
+        let mut scale = 0.0;
+        for (slot, c) in terms {
+            let (constant, unknowns) = slot.affine();
+            row.bound -= c * constant;
+            for (u, w) in unknowns {
+                scale += (c * w).abs();
+                match row.idx.iter().position(|&i| i == u) {
+                    Some(at) => row.coef[at] += c * w,
+                    None => {
+                        row.idx.push(u);
+                        row.coef.push(c * w);
+                    }
+                }
+            }
+        }
+        let keep: Vec<bool> = row.coef.iter().map(|c| c.abs() > 1e-12 * scale).collect();
+        let mut k = keep.iter();
+        row.idx.retain(|_| *k.next().unwrap_or(&false));
+        let mut k = keep.iter();
+        row.coef.retain(|_| *k.next().unwrap_or(&false));
+        if !row.coef.is_empty() {
+            self.rows.push(row);
+        }
+    }
+
+    /// One instant: its quadrature weight, the fixed control points' share of the local
+    /// unknowns, and each unknown's.
+    fn instant(&self, x: f64, weight: f64) -> Instant {
+        let b = self.knots.basis(x);
+        let mut inst = Instant {
+            weight,
+            base: [0.0; 6],
+            terms: Vec::with_capacity(12),
+        };
+        for (a, slots) in self.slots.iter().enumerate() {
+            for j in 0..=DEGREE {
+                let n3 = [b.ders[0][j], b.ders[1][j], b.ders[2][j]];
+                let (constant, unknowns) = slots[b.first + j].affine();
+                (0..3).for_each(|d| inst.base[3 * a + d] += n3[d] * constant);
+                for (u, w) in unknowns {
+                    inst.terms.push((u, 3 * a, n3.map(|x| w * x)));
+                }
+            }
+        }
+        inst
     }
 
     fn controls(&self, p: &[f64]) -> [Vec<f64>; 2] {
-        self.slots.clone().map(|s| {
-            s.iter()
-                .map(|slot| match *slot {
-                    Slot::Fixed(v) => v,
-                    Slot::Unknown(u) => p[u],
-                })
-                .collect()
-        })
+        self.slots
+            .clone()
+            .map(|s| s.iter().map(|slot| slot.value(p)).collect())
     }
 
-    /// The unknowns of a guess: S and H at each control point's Greville abscissa (the tied
-    /// ones at GHJF).
-    fn unknowns_of(&self, guess: impl Fn(f64) -> (f64, f64)) -> Vec<f64> {
+    /// The unknowns of given control points (the inverse of `controls`).
+    fn unknowns_from(&self, controls: &[Vec<f64>; 2]) -> Vec<f64> {
         let mut p = vec![0.0; self.unknowns];
-        for (a, slots) in self.slots.iter().enumerate() {
-            for (k, slot) in slots.iter().enumerate() {
+        for (slots, c) in self.slots.iter().zip(controls) {
+            for (slot, v) in slots.iter().zip(c) {
                 if let Slot::Unknown(u) = *slot {
-                    let g = guess(self.knots.greville(k));
-                    p[u] = if a == 0 { g.0 } else { g.1 };
+                    p[u] = *v;
                 }
             }
         }
         p
     }
 
+    /// The unknowns of a guess that closes H up to GHJF and opens it after (within
+    /// rounding): S and H at each control point's Greville abscissa, within the ends and
+    /// H_min and made monotone (S non-decreasing, H non-increasing then non-decreasing:
+    /// against rounding), with H's points whose derivative's basis function straddles GHJF
+    /// set to the smallest of them. The control points are then monotone on each side of GHJF, and so are
+    /// those split at GHJF (knot insertion cuts corners: each new point lies between two old
+    /// ones), so the guess meets every row.
+    fn unknowns_of(&self, guess: impl Fn(f64) -> (f64, f64)) -> Vec<f64> {
+        let n = self.knots.len();
+        let g: Vec<(f64, f64)> = (0..n).map(|k| guess(self.knots.greville(k))).collect();
+        // Between the fixed ends (and H above H_min): clamping keeps the points monotone.
+        let ends = self
+            .controls(&vec![0.0; self.unknowns])
+            .map(|c| (c[0], c[n - 1]));
+        let (s_ends, h_ends) = (ends[0], ends[1]);
+        let mut shoulder: Vec<f64> = g.iter().map(|x| x.0.clamp(s_ends.0, s_ends.1)).collect();
+        let mut hip: Vec<f64> = g
+            .iter()
+            .map(|x| x.1.clamp(self.hip_min_rad, h_ends.1))
+            .collect();
+        for k in 1..n {
+            shoulder[k] = shoulder[k].max(shoulder[k - 1]);
+        }
+        let t = &self.knots.t;
+        let straddles: Vec<usize> = (0..n - 1)
+            .filter(|&k| t[k + 1] < self.t_g && t[k + DEGREE + 1] > self.t_g)
+            .collect();
+        if let (Some(&a), Some(&b)) = (straddles.first(), straddles.last()) {
+            for k in 1..=a {
+                hip[k] = hip[k].min(hip[k - 1]).min(h_ends.0);
+            }
+            for k in (b + 1..n - 1).rev() {
+                hip[k] = hip[k].min(hip[k + 1]);
+            }
+            let low = hip[a..=b + 1]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
+                .max(self.hip_min_rad);
+            hip[a..=b + 1].fill(low);
+        }
+        self.unknowns_from(&[shoulder, hip])
+    }
+
     fn feasible(&self, p: &[f64]) -> bool {
         self.rows
             .iter()
             .all(|r| r.dot(p) <= r.bound + 1e-12 * (1.0 + r.bound.abs()))
+    }
+}
+
+/// The minimum of a unimodal `f` on [lo, hi] by golden-section search, to a bracket of
+/// `width`: the better of the two last points.
+fn golden_section_min(f: impl Fn(f64) -> f64, lo: f64, hi: f64, width: f64) -> f64 {
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo, hi);
+    let (mut x1, mut x2) = (b - r * (b - a), a + r * (b - a));
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    while b - a > width {
+        if f1 <= f2 {
+            (b, x2, f2) = (x2, x1, f1);
+            x1 = b - r * (b - a);
+            f1 = f(x1);
+        } else {
+            (a, x1, f1) = (x1, x2, f2);
+            x2 = a + r * (b - a);
+            f2 = f(x2);
+        }
+    }
+    if f1 <= f2 {
+        x1
+    } else {
+        x2
     }
 }
 
@@ -720,6 +876,8 @@ struct Outcome {
     value: f64,
     iterations: usize,
     converged: bool,
+    /// For a minimax objective: the KKT residual at the last iterate.
+    kkt_residual: Option<f64>,
 }
 
 /// The effort J at the unknowns, or None where a posture cannot be balanced.
@@ -836,6 +994,8 @@ fn solve_smooth(
     let n = tr.unknowns;
     let (mut f, mut g, mut h) = model(&p)?;
     let mut p = p;
+    // Every row active at the start: the QP keeps an independent subset (a start may sit on
+    // many rows at once, where a rate is zero over whole spans).
     let mut working: Vec<usize> = Vec::new();
     // The residuals' curvature, sum_q w_q tau_q . d²tau_q, learnt by secant updates.
     let mut curv = vec![0.0; n * n];
@@ -862,6 +1022,7 @@ fn solve_smooth(
                 value: f,
                 iterations: it,
                 converged: false,
+                kkt_residual: None,
             });
         };
         let d = sol.x;
@@ -877,6 +1038,7 @@ fn solve_smooth(
                 value: f,
                 iterations: it,
                 converged: true,
+                kkt_residual: None,
             });
         }
         let Some((next, _)) = line_search(&p, &d, f, slope, &value) else {
@@ -885,6 +1047,7 @@ fn solve_smooth(
                 value: f,
                 iterations: it,
                 converged: predicted <= 1e3 * opts.tolerance * (1.0 + f),
+                kkt_residual: None,
             });
         };
         let (f2, g2, h2) = model(&next)?;
@@ -898,6 +1061,7 @@ fn solve_smooth(
         value: f,
         iterations: opts.max_iterations,
         converged: false,
+        kkt_residual: None,
     })
 }
 
@@ -939,70 +1103,6 @@ fn top_of(values: &[MinimaxTerm]) -> f64 {
     values.iter().fold(f64::NEG_INFINITY, |m, x| m.max(x.0))
 }
 
-/// The sharpness schedule of the log-sum-exp continuation (see `solve_minimax`): the last
-/// one overestimates the max by at most ln(values) / 2e4, about 3e-4 for 2 x 161 values.
-const SHARPNESS: [f64; 4] = [20.0, 200.0, 2e3, 2e4];
-
-/// Tolerance of the continuation's stages before the last (relative predicted decrease).
-const STAGE_TOLERANCE: f64 = 1e-7;
-
-/// The smoothed minimax objective `F = LSE_rho(v) + eps J`, with
-/// `LSE_rho(v) = m + ln(sum_k exp(rho (v_k - m))) / rho`, m = max v; with gradients, also
-/// its gradient and a positive semidefinite model Hessian (see `solve_minimax`).
-fn smoothed(
-    tr: &Transcribed,
-    model: &BodyModel,
-    planche: f64,
-    objective: &Objective,
-    rho: f64,
-    p: &[f64],
-) -> Option<(f64, Vec<f64>, Vec<f64>)> {
-    let n = tr.unknowns;
-    let eps = MINIMAX_EFFORT_WEIGHT;
-    let (j, gj, hj) = effort_model(tr, model, planche, p)?;
-    let vals = minimax_values(tr, model, planche, objective, p, true)?;
-    let m = top_of(&vals);
-    let weights: Vec<f64> = vals.iter().map(|v| (rho * (v.0 - m)).exp()).collect();
-    let total: f64 = weights.iter().sum();
-    let mut g: Vec<f64> = gj.iter().map(|x| eps * x).collect();
-    let mut mean = vec![0.0; n];
-    let mut h: Vec<f64> = hj.iter().map(|x| eps * x).collect();
-    for (v, w) in vals.iter().zip(&weights) {
-        let pi = w / total;
-        if pi < 1e-16 {
-            continue;
-        }
-        for &(a, da) in &v.1 {
-            mean[a] += pi * da;
-            for &(b, db) in &v.1 {
-                h[a * n + b] += rho * pi * da * db;
-            }
-        }
-    }
-    for a in 0..n {
-        g[a] += mean[a];
-        for b in 0..n {
-            h[a * n + b] -= rho * mean[a] * mean[b];
-        }
-    }
-    Some((m + total.ln() / rho + eps * j, g, h))
-}
-
-/// The smoothed objective's value alone (for the line search).
-fn smoothed_value(
-    tr: &Transcribed,
-    model: &BodyModel,
-    planche: f64,
-    objective: &Objective,
-    rho: f64,
-    p: &[f64],
-) -> Option<f64> {
-    let vals = minimax_values(tr, model, planche, objective, p, false)?;
-    let m = top_of(&vals);
-    let total: f64 = vals.iter().map(|v| (rho * (v.0 - m)).exp()).sum();
-    Some(m + total.ln() / rho + MINIMAX_EFFORT_WEIGHT * effort(tr, model, planche, p)?)
-}
-
 /// The exact minimax objective, max v + eps J.
 fn minimax_objective(
     tr: &Transcribed,
@@ -1015,16 +1115,24 @@ fn minimax_objective(
     Some(top_of(&vals) + MINIMAX_EFFORT_WEIGHT * effort(tr, model, planche, p)?)
 }
 
-/// The minimax objectives from the feasible `p` (the effort optimum), by continuation on a
-/// smooth log-sum-exp (Kreisselmeier-Steinhauser) envelope of the values: for each
-/// sharpness rho of `SHARPNESS` the smooth problem `min LSE_rho(v) + eps J` under the linear
-/// constraints is solved by the SQP of `solve_smooth`, from the previous stage's optimum.
-/// The envelope lies between max v and max v + ln(N) / rho, so the last stage's optimum is
-/// within ln(N) / rho of the minimax. Its model Hessian is the Gauss-Newton-like part,
-/// `rho (sum_k pi_k g_k g_k^T - gbar gbar^T) + eps GN(J)` (pi_k the softmax weights, g_k
-/// the values' gradients: the covariance of the gradients, positive semidefinite), with the
-/// values' own curvature learnt by the secant update. This replaced an epigraph SQP whose
-/// QP subproblems became degenerate near the minimax (more active rows than unknowns).
+/// Initial trust-region radius of the epigraph SQP, rad (of a control point's move).
+const TRUST_RADIUS_RAD: f64 = 0.2;
+
+/// Curvature given the epigraph variable in its QP: keeps the QP strictly convex while
+/// hardly weighing on the step (the step's `dz` is a change of the objective, O(1e-2)).
+const EPIGRAPH_CURVATURE: f64 = 1e-4;
+
+/// The minimax objectives from the feasible `p` (the effort optimum) as the epigraph
+/// problem `min z + eps J` subject to `v_k(p) <= z` at every check instant and the linear
+/// rows, by a trust-region SQP in the manner of Fletcher's Sl1QP (Fletcher, *Practical
+/// Methods of Optimization*, 2nd ed., 1987, §14.5): each step is the convex QP in `(dp, dz)`
+/// with the values linearized, `eps J` quadratic (its Gauss-Newton Hessian) plus the
+/// Lagrangian's curvature by damped BFGS updates (Powell 1978, Nocedal & Wright Procedure
+/// 18.2), and a box `|dp| <= radius`; the step is taken when the exact objective
+/// `max v + eps J` falls by at least a tenth of the QP model's prediction, and the radius
+/// grows or shrinks with their ratio. Converged when the predicted decrease is below the
+/// tolerance; the KKT residual (the Lagrangian's gradient, with the QP's multipliers, over
+/// the unknowns and the multipliers' sum against 1) is reported.
 fn solve_minimax(
     tr: &Transcribed,
     model: &BodyModel,
@@ -1033,36 +1141,245 @@ fn solve_minimax(
     p: Vec<f64>,
     opts: &SolverOptions,
 ) -> Option<Outcome> {
+    let n = tr.unknowns;
+    let eps = MINIMAX_EFFORT_WEIGHT;
+    let merit = |x: &[f64]| minimax_objective(tr, model, planche, objective, x);
     let mut p = p;
-    let mut iterations = 0;
-    let mut converged = false;
-    for (stage, &rho) in SHARPNESS.iter().enumerate() {
-        let last = stage + 1 == SHARPNESS.len();
-        let stage_opts = SolverOptions {
-            tolerance: if last {
-                opts.tolerance
-            } else {
-                STAGE_TOLERANCE
-            },
-            ..*opts
+    let mut radius = TRUST_RADIUS_RAD;
+    let (_, _, h0) = effort_model(tr, model, planche, &p)?;
+    // The Lagrangian's Hessian, eps GN(J) and the values' curvature, learnt.
+    let mut b: Vec<f64> = h0.iter().map(|x| eps * x).collect();
+    let mean = (0..n).map(|i| b[i * n + i]).sum::<f64>() / n as f64;
+    (0..n).for_each(|i| b[i * n + i] += 1e-3 * mean.max(1e-12) + 1e-8);
+    let mut working: Vec<QpRow> = Vec::new();
+    let mut kkt = f64::INFINITY;
+    for it in 1..=opts.max_iterations {
+        let (j, gj, _) = effort_model(tr, model, planche, &p)?;
+        let vals = minimax_values(tr, model, planche, objective, &p, true)?;
+        let top = top_of(&vals);
+        let f = top + eps * j;
+        let qp = EpigraphQp::new(tr, &p, &vals, top, radius);
+        let mut g = vec![0.0; (n + 1) * (n + 1)];
+        for i in 0..n {
+            g[i * (n + 1)..i * (n + 1) + n].copy_from_slice(&b[i * n..(i + 1) * n]);
+        }
+        g[(n + 1) * (n + 1) - 1] = EPIGRAPH_CURVATURE;
+        let mut c: Vec<f64> = gj.iter().map(|x| eps * x).collect();
+        c.push(1.0);
+        // A QP that cycles (a degenerate vertex the tie-breaking missed) is retried in a
+        // smaller trust region, from an empty working set.
+        let Ok(sol) = qp::solve(&g, &c, &qp.rows, vec![0.0; n + 1], &qp.working(&working)) else {
+            radius *= 0.25;
+            working.clear();
+            if radius < 1e-12 {
+                break;
+            }
+            continue;
         };
-        let out = solve_smooth(
-            tr,
-            p,
-            &stage_opts,
-            |x| smoothed(tr, model, planche, objective, rho, x),
-            |x| smoothed_value(tr, model, planche, objective, rho, x),
-        )?;
-        iterations += out.iterations;
-        converged = out.converged;
-        p = out.p;
+        working = qp.keys_of(&sol);
+        let d = &sol.x[..n];
+        let model_top = vals
+            .iter()
+            .map(|(v, gr)| v + gr.iter().map(|&(k, x)| x * d[k]).sum::<f64>())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let quad: f64 = (0..n)
+            .map(|i| d[i] * (0..n).map(|k| b[i * n + k] * d[k]).sum::<f64>())
+            .sum();
+        let predicted = f - (model_top + eps * (j + dot(&gj, d)) + 0.5 * quad);
+        // The Lagrangian's gradient with the QP's multipliers (its value rows' sum to 1).
+        let (mu, lambda) = qp.multipliers(&sol);
+        let lagrangian = |gj: &[f64], vals: &[MinimaxTerm]| {
+            let mut l: Vec<f64> = gj.iter().map(|x| eps * x).collect();
+            for (&(k, m), _) in mu.iter().zip(0..) {
+                for &(u, x) in &vals[k].1 {
+                    l[u] += m * x;
+                }
+            }
+            l
+        };
+        let l0 = lagrangian(&gj, &vals);
+        let mut residual = l0.clone();
+        for &(r, m) in &lambda {
+            for (&u, &a) in tr.rows[r].idx.iter().zip(&tr.rows[r].coef) {
+                residual[u] += m * a;
+            }
+        }
+        let mu_sum: f64 = mu.iter().map(|x| x.1).sum();
+        kkt = residual
+            .iter()
+            .fold((1.0 - mu_sum).abs(), |m, x| m.max(x.abs()));
+        if predicted <= opts.tolerance * (1.0 + f.abs()) {
+            return Some(Outcome {
+                value: f,
+                p,
+                iterations: it,
+                converged: true,
+                kkt_residual: Some(kkt),
+            });
+        }
+        let trial: Vec<f64> = p.iter().zip(d).map(|(a, b)| a + b).collect();
+        let ratio = merit(&trial).map_or(f64::NEG_INFINITY, |f2| (f - f2) / predicted);
+        let step_norm = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if ratio < 0.25 {
+            radius = 0.25 * step_norm.min(radius);
+        } else if ratio > 0.75 && step_norm > 0.99 * radius {
+            radius *= 2.0;
+        }
+        if ratio > 0.1 {
+            let (_, gj2, _) = effort_model(tr, model, planche, &trial)?;
+            let vals2 = minimax_values(tr, model, planche, objective, &trial, true)?;
+            let y: Vec<f64> = lagrangian(&gj2, &vals2)
+                .iter()
+                .zip(&l0)
+                .map(|(a, b)| a - b)
+                .collect();
+            damped_bfgs(&mut b, n, d, &y);
+            p = trial;
+        }
+        if radius < 1e-12 {
+            break;
+        }
     }
     Some(Outcome {
-        value: minimax_objective(tr, model, planche, objective, &p)?,
+        value: merit(&p)?,
         p,
-        iterations,
-        converged,
+        iterations: opts.max_iterations,
+        converged: false,
+        kkt_residual: Some(kkt),
     })
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The QP of one epigraph SQP step in `(dp, dz)`: the linear rows shifted to `p`, a row
+/// `v_k + g_k dp <= top + dz` per value that can bind (z is taken at the largest value,
+/// `top`, so the zero step is feasible), and the trust region's box. Within the box a value
+/// moves by at most `|g_k|_1 radius`, so one that stays below the largest value's lowest
+/// (`top - |g_top|_1 radius`) can never be the maximum: its row is left out, which keeps
+/// the QP small as the radius shrinks.
+struct EpigraphQp {
+    rows: Vec<Row>,
+    /// What each row is, to carry a working set from one step's QP to the next.
+    keys: Vec<QpRow>,
+}
+
+/// A distinct tiny number (1e-13 to 1e-10) for each index: the value rows' bounds (and the
+/// box's) are loosened by it, so that no vertex of the QP lies on more rows than it has
+/// unknowns. Many values tie at a minimax (the capped torque holds over spans), and such
+/// degenerate vertices make the active-set method cycle. The objective moves by 1e-10 at
+/// most; the press's own constraints are not loosened.
+fn tie_breaker(k: usize) -> f64 {
+    1e-13 * ((k * 7919) % 1000 + 1) as f64
+}
+
+/// Multipliers by what they belong to: (value or row index, multiplier).
+type Multipliers = Vec<(usize, f64)>;
+
+/// A row of the epigraph QP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum QpRow {
+    Linear(usize),
+    Value(usize),
+    Box(usize, bool),
+}
+
+impl EpigraphQp {
+    fn new(tr: &Transcribed, p: &[f64], vals: &[MinimaxTerm], top: f64, radius: f64) -> Self {
+        let n = tr.unknowns;
+        let mut rows = shifted_rows(&tr.rows, p);
+        let mut keys: Vec<QpRow> = (0..rows.len()).map(QpRow::Linear).collect();
+        let reach = |g: &[(usize, f64)]| radius * g.iter().map(|x| x.1.abs()).sum::<f64>();
+        let floor = vals
+            .iter()
+            .filter(|v| v.0 == top)
+            .map(|v| top - reach(&v.1))
+            .fold(f64::NEG_INFINITY, f64::max);
+        for (k, (v, g)) in vals.iter().enumerate() {
+            if v + reach(g) < floor {
+                continue;
+            }
+            let mut row = Row {
+                idx: g.iter().map(|x| x.0).collect(),
+                coef: g.iter().map(|x| x.1).collect(),
+                bound: top - v + tie_breaker(k),
+            };
+            row.idx.push(n);
+            row.coef.push(-1.0);
+            rows.push(row);
+            keys.push(QpRow::Value(k));
+        }
+        for i in 0..n {
+            for upper in [true, false] {
+                rows.push(Row {
+                    idx: vec![i],
+                    coef: vec![if upper { 1.0 } else { -1.0 }],
+                    bound: radius * (1.0 + 1e3 * tie_breaker(2 * i + upper as usize)),
+                });
+                keys.push(QpRow::Box(i, upper));
+            }
+        }
+        EpigraphQp { rows, keys }
+    }
+
+    /// The rows of this QP that were in a previous one's working set (given by key).
+    fn working(&self, previous: &[QpRow]) -> Vec<usize> {
+        (0..self.keys.len())
+            .filter(|&i| previous.binary_search(&self.keys[i]).is_ok())
+            .collect()
+    }
+
+    /// A solution's working set, by key (sorted).
+    fn keys_of(&self, sol: &qp::QpSolution) -> Vec<QpRow> {
+        let mut k: Vec<QpRow> = sol.working.iter().map(|&r| self.keys[r]).collect();
+        k.sort_unstable();
+        k
+    }
+
+    /// The multipliers of the value rows (value index, multiplier) and of the linear rows
+    /// (row index, multiplier), from a solution.
+    fn multipliers(&self, sol: &qp::QpSolution) -> (Multipliers, Multipliers) {
+        let (mut mu, mut lambda) = (Vec::new(), Vec::new());
+        for (&r, &m) in sol.working.iter().zip(&sol.multipliers) {
+            match self.keys[r] {
+                QpRow::Linear(i) => lambda.push((i, m)),
+                QpRow::Value(k) => mu.push((k, m)),
+                QpRow::Box(..) => {}
+            }
+        }
+        (mu, lambda)
+    }
+}
+
+/// Powell's damped BFGS update of `b` (n x n, positive definite) with the step `s` and the
+/// gradient change `y`: `y` is blended with `B s` so that `s.y >= 0.2 s.B s`, which keeps
+/// `b` positive definite.
+fn damped_bfgs(b: &mut [f64], n: usize, s: &[f64], y: &[f64]) {
+    let bs: Vec<f64> = (0..n)
+        .map(|i| (0..n).map(|k| b[i * n + k] * s[k]).sum())
+        .collect();
+    let sbs = dot(s, &bs);
+    let sy = dot(s, y);
+    if !(sbs > 0.0) {
+        return;
+    }
+    let theta = if sy >= 0.2 * sbs {
+        1.0
+    } else {
+        0.8 * sbs / (sbs - sy)
+    };
+    let r: Vec<f64> = y
+        .iter()
+        .zip(&bs)
+        .map(|(y, bs)| theta * y + (1.0 - theta) * bs)
+        .collect();
+    let sr = dot(s, &r);
+    for i in 0..n {
+        for k in 0..n {
+            b[i * n + k] += r[i] * r[k] / sr - bs[i] * bs[k] / sbs;
+        }
+    }
 }
 
 /// Dennis, Gay & Welsch's (1981, NL2SOL) secant update of the residual-curvature part
@@ -1151,64 +1468,181 @@ fn solve_start(
     if !tr.feasible(&p0) {
         return None;
     }
+    if pb.objective == Objective::Effort {
+        return solve_objective(pb, tr, planche, p0);
+    }
     let eff = solve_effort(tr, &pb.model, planche, p0, &pb.solver)?;
+    let mut out = solve_objective(pb, tr, planche, eff.p)?;
+    out.iterations += eff.iterations;
+    Some(out)
+}
+
+/// The objective's own solve from the feasible `p`.
+fn solve_objective(
+    pb: &PressProblem,
+    tr: &Transcribed,
+    planche: f64,
+    p: Vec<f64>,
+) -> Option<Outcome> {
     match &pb.objective {
-        Objective::Effort => Some(eff),
-        o => {
-            let mut out = solve_minimax(tr, &pb.model, planche, o, eff.p, &pb.solver)?;
-            out.iterations += eff.iterations;
-            Some(out)
-        }
+        Objective::Effort => solve_effort(tr, &pb.model, planche, p, &pb.solver),
+        o => solve_minimax(tr, &pb.model, planche, o, p, &pb.solver),
     }
 }
 
-/// The best of several starts at one share, with the spread of the converged ones.
+/// The objective's solve on `tr` from its optimum on another transcription: its S and H
+/// sampled at the control points (`Transcribed::unknowns_of`, which keeps them feasible).
+fn solve_from_motion(
+    pb: &PressProblem,
+    tr: &Transcribed,
+    planche: f64,
+    from: &Transcribed,
+    p: &[f64],
+) -> Option<Outcome> {
+    let [s, h] = from.controls(p);
+    let start = tr.unknowns_of(|t| (from.knots.eval(&s, t)[0], from.knots.eval(&h, t)[0]));
+    if !tr.feasible(&start) {
+        return None;
+    }
+    solve_objective(pb, tr, planche, start)
+}
+
+/// The optimum on twice the spans, from the one found: the transcription's error is about
+/// their difference.
+fn refined(
+    pb: &PressProblem,
+    planche: f64,
+    share: f64,
+    sol: &ShareSolution,
+) -> Result<Refinement, OptimizeError> {
+    let spans = 2 * pb.transcription.spans;
+    let fine = Transcribed::new(pb, share, spans)?;
+    let out = solve_from_motion(pb, &fine, planche, &sol.tr, &sol.best.p)
+        .ok_or(OptimizeError::NoStart)?;
+    Ok(Refinement {
+        spans,
+        value: out.value,
+        converged: out.converged,
+    })
+}
+
+/// The best of several starts at one share, with how the starts agreed.
 struct ShareSolution {
     tr: Transcribed,
     best: Outcome,
     starts: usize,
     converged_starts: usize,
     spread: f64,
+    differing_starts: Vec<usize>,
 }
 
+/// Two optima are the same when their objectives agree within this, relative.
+pub const STARTS_AGREE: f64 = 1e-4;
+
+/// The default transcription is meant to be within this of the refined one, relative
+/// (`Refinement::relative_change`); the command line warns beyond it.
+pub const REFINEMENT_TOLERANCE: f64 = 5e-3;
+
+/// The spans of the continuation's coarse level: half the spans, but not below this (fewer
+/// spans give coarse optima in different basins, see `solve_share`).
+const COARSE_SPANS: usize = 24;
+
+/// The continuation's coarse level for `spans`.
+fn coarse_spans(spans: usize) -> usize {
+    (spans / 2).max(COARSE_SPANS).min(spans)
+}
+
+/// The optimum at one share by continuation from a coarse transcription: every start is
+/// solved on half the spans (at least `COARSE_SPANS`: cheap, and where the starts' optima
+/// have merged), the distinct coarse optima are carried to the full spans (sampled at the
+/// control points) and solved there, and the best is kept. Starts whose optimum differs
+/// from the best by more than `STARTS_AGREE` are named.
 fn solve_share(
     pb: &PressProblem,
     planche: f64,
     share: f64,
     starts: usize,
 ) -> Result<ShareSolution, OptimizeError> {
-    let tr = Transcribed::new(pb, share)?;
-    let outcomes: Vec<Outcome> = (0..starts)
-        .filter_map(|k| solve_start(pb, &tr, planche, share, k))
+    let spans = pb.transcription.spans;
+    let tr = Transcribed::new(pb, share, spans)?;
+    let coarse = if coarse_spans(spans) < spans {
+        Some(Transcribed::new(pb, share, coarse_spans(spans))?)
+    } else {
+        None
+    };
+    let first = coarse.as_ref().unwrap_or(&tr);
+    let seeds: Vec<(usize, Outcome)> = (0..starts)
+        .into_par_iter()
+        .filter_map(|k| Some((k, solve_start(pb, first, planche, share, k)?)))
         .collect();
-    let converged: Vec<f64> = outcomes
+    let agree = |a: f64, b: f64| (a - b).abs() <= STARTS_AGREE * a.abs().max(b.abs());
+    // The distinct coarse optima (indices into seeds): each seed's, unless an earlier one
+    // agrees with it; and for each seed, the distinct one it agrees with.
+    let mut distinct: Vec<usize> = Vec::new();
+    let mut same_as: Vec<usize> = Vec::with_capacity(seeds.len());
+    for (i, (_, o)) in seeds.iter().enumerate() {
+        match distinct
+            .iter()
+            .position(|&j| agree(seeds[j].1.value, o.value))
+        {
+            Some(d) => same_as.push(d),
+            None => {
+                same_as.push(distinct.len());
+                distinct.push(i);
+            }
+        }
+    }
+    let finals: Vec<Option<Outcome>> = match &coarse {
+        None => distinct.iter().map(|&i| Some(seeds[i].1.clone())).collect(),
+        Some(c) => distinct
+            .par_iter()
+            .map(|&i| solve_from_motion(pb, &tr, planche, c, &seeds[i].1.p))
+            .collect(),
+    };
+    // Each start's final outcome: that of the distinct optimum its coarse one agreed with.
+    let per_start: Vec<(usize, &Outcome)> = seeds
         .iter()
-        .filter(|o| o.converged)
-        .map(|o| o.value)
+        .zip(&same_as)
+        .filter_map(|((k, _), &d)| Some((*k, finals[d].as_ref()?)))
+        .collect();
+    let converged: Vec<f64> = per_start
+        .iter()
+        .filter(|s| s.1.converged)
+        .map(|s| s.1.value)
         .collect();
     let spread = converged.iter().copied().fold(f64::NEG_INFINITY, f64::max)
         - converged.iter().copied().fold(f64::INFINITY, f64::min);
-    // The best converged start, or the best of all when none converged.
-    let best = outcomes
+    // The best converged outcome, or the best of all when none converged.
+    let best = finals
         .iter()
+        .flatten()
         .filter(|o| o.converged || converged.is_empty())
         .min_by(|a, b| a.value.total_cmp(&b.value))
         .cloned()
         .ok_or(OptimizeError::NoStart)?;
+    let differing_starts = per_start
+        .iter()
+        .filter(|s| !agree(s.1.value, best.value))
+        .map(|s| s.0)
+        .collect();
     Ok(ShareSolution {
         tr,
         best,
         starts,
         converged_starts: converged.len(),
         spread: if converged.is_empty() { 0.0 } else { spread },
+        differing_starts,
     })
 }
 
 /// The share of a `Free` GHJF: the best of a scan of `FREE_SHARE_SCAN` shares (one start
-/// each), refined by golden-section search on the bracket around it to `FREE_SHARE_TOLERANCE`.
+/// each, on the continuation's coarse level), refined by golden-section search on the
+/// bracket around it to `FREE_SHARE_TOLERANCE`.
 fn free_share(pb: &PressProblem, planche: f64) -> Result<f64, OptimizeError> {
+    let mut coarse = pb.clone();
+    coarse.transcription.spans = coarse_spans(pb.transcription.spans);
     let value = |s: f64| {
-        solve_share(pb, planche, s, 1)
+        solve_share(&coarse, planche, s, 1)
             .map(|x| x.best.value)
             .unwrap_or(f64::INFINITY)
     };
@@ -1223,22 +1657,8 @@ fn free_share(pb: &PressProblem, planche: f64) -> Result<f64, OptimizeError> {
     if !values[k].is_finite() {
         return Err(OptimizeError::NoStart);
     }
-    let (mut a, mut b) = (grid[k.saturating_sub(1)], grid[(k + 1).min(grid.len() - 1)]);
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut x1, mut x2) = (b - r * (b - a), a + r * (b - a));
-    let (mut f1, mut f2) = (value(x1), value(x2));
-    while b - a > FREE_SHARE_TOLERANCE {
-        if f1 <= f2 {
-            (b, x2, f2) = (x2, x1, f1);
-            x1 = b - r * (b - a);
-            f1 = value(x1);
-        } else {
-            (a, x1, f1) = (x1, x2, f2);
-            x2 = a + r * (b - a);
-            f2 = value(x2);
-        }
-    }
-    Ok(if f1 <= f2 { x1 } else { x2 })
+    let (a, b) = (grid[k.saturating_sub(1)], grid[(k + 1).min(grid.len() - 1)]);
+    Ok(golden_section_min(value, a, b, FREE_SHARE_TOLERANCE))
 }
 
 /// Shares scanned by the `Free` search.
@@ -1247,7 +1667,7 @@ pub const FREE_SHARE_SCAN: usize = 10;
 pub const FREE_SHARE_TOLERANCE: f64 = 0.005;
 
 /// How the solver did.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SolverReport {
     /// The best start converged (its predicted decrease fell below the tolerance).
     pub converged: bool,
@@ -1257,6 +1677,32 @@ pub struct SolverReport {
     pub converged_starts: usize,
     /// Worst minus best objective value over the converged starts (0 with one).
     pub spread: f64,
+    /// For a minimax objective, the KKT residual of the epigraph problem at the optimum
+    /// (`solve_minimax`): the largest component of the Lagrangian's gradient, and of the
+    /// multipliers' sum against 1.
+    pub kkt_residual: Option<f64>,
+    /// The starts whose optimum differs from the best by more than `STARTS_AGREE`
+    /// (relative): other local optima.
+    pub differing_starts: Vec<usize>,
+    /// The optimum on twice the spans, when `SolverOptions::refine` asked for it.
+    pub refinement: Option<Refinement>,
+}
+
+/// The same problem solved on a finer transcription: how far the answer is from the
+/// continuous problem's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Refinement {
+    pub spans: usize,
+    /// The objective's value there.
+    pub value: f64,
+    pub converged: bool,
+}
+
+impl Refinement {
+    /// `|value at the spans used - refined value| / |refined value|`.
+    pub fn relative_change(&self, value: f64) -> f64 {
+        (value - self.value).abs() / self.value.abs().max(f64::MIN_POSITIVE)
+    }
 }
 
 /// The optimal motion: S(t) and H(t) as splines, with exact derivatives at any time.
@@ -1312,6 +1758,11 @@ pub fn optimize(pb: &PressProblem) -> Result<OptimalPress, OptimizeError> {
         GhjfShare::Free => free_share(pb, planche)?,
     };
     let sol = solve_share(pb, planche, share, pb.solver.starts)?;
+    let refinement = if pb.solver.refine {
+        Some(refined(pb, planche, share, &sol)?)
+    } else {
+        None
+    };
     let [shoulder, hip] = sol.tr.controls(&sol.best.p);
     let effort = effort(&sol.tr, &pb.model, planche, &sol.best.p).ok_or(OptimizeError::NoStart)?;
     Ok(OptimalPress {
@@ -1335,6 +1786,9 @@ pub fn optimize(pb: &PressProblem) -> Result<OptimalPress, OptimizeError> {
             starts: sol.starts,
             converged_starts: sol.converged_starts,
             spread: sol.spread,
+            kkt_residual: sol.best.kkt_residual,
+            differing_starts: sol.differing_starts,
+            refinement,
         },
     })
 }
@@ -1601,42 +2055,70 @@ mod tests {
     }
 
     #[test]
-    fn starts_are_feasible_and_constraints_tie_the_ghjf_points() {
+    fn starts_meet_every_row_and_the_limit_is_on_h_at_ghjf() {
         let pb = problem();
-        let tr = Transcribed::new(&pb, 0.35).unwrap();
+        let tr = Transcribed::new(&pb, 0.35, 20).unwrap();
         for k in 0..STARTS.len() {
             assert!(
                 tr.feasible(&tr.unknowns_of(start_guess(&pb, 0.35, k))),
                 "start {k}"
             );
         }
-        // 20 spans + 7 control points per spline, 3 fixed at each end, two H points tied.
-        assert_eq!(tr.unknowns, 2 * (27 - 6) - 2);
-        // The last row bounds H's smallest control point, shared by three around GHJF.
-        let last = tr.rows.last().unwrap();
+        // 20 spans + 7 control points per spline, 3 fixed at each end.
+        assert_eq!(tr.unknowns, 2 * (27 - 6));
+        // A row per pair of neighbouring control points but between two fixed ones: 26 - 4
+        // for S; 28 - 4 for H split at GHJF (two more points), less the pair on either side
+        // of H(t_g), zero since the tie makes H'(t_g) zero; then the limit.
+        assert_eq!(tr.rows.len(), 22 + 22 + 1);
+        // H'(t_g) = 0 whatever the unknowns: one hip point is tied to the others.
+        let any: Vec<f64> = (0..tr.unknowns)
+            .map(|k| ((k * 37) % 11) as f64 * 0.1)
+            .collect();
+        let rate = tr.knots.eval(&tr.controls(&any)[1], tr.t_g)[1];
+        assert!(rate.abs() < 1e-12, "{rate}");
         assert_eq!(
-            (last.coef.as_slice(), last.bound),
-            ([-1.0].as_slice(), -pb.hip_min_rad)
+            tr.slots[1]
+                .iter()
+                .filter(|s| matches!(s, Slot::Tied { .. }))
+                .count(),
+            1
         );
-        let tied = tr.slots[1]
-            .iter()
-            .filter(|s| **s == Slot::Unknown(last.idx[0]))
-            .count();
-        assert_eq!(tied, 3);
+        // The limit's row is H(t_g) >= H_min, whatever the unknowns.
+        let limit = tr.rows.last().unwrap();
+        for k in 0..STARTS.len() {
+            let p = tr.unknowns_of(start_guess(&pb, 0.35, k));
+            let h = tr.knots.eval(&tr.controls(&p)[1], tr.t_g)[0];
+            assert!(
+                (limit.dot(&p) - limit.bound - (pb.hip_min_rad - h)).abs() < 1e-12,
+                "start {k}"
+            );
+        }
     }
 
     #[test]
     fn the_docstring_case_is_solved_and_feasible_everywhere() {
-        let pb = problem();
+        let mut pb = problem();
+        pb.solver.refine = true;
         let r = optimize(&pb).unwrap();
         assert!(r.solver.converged, "{:?}", r.solver);
-        // The baseline's optimum is J = 0.5106 (tests/optimal_press.rs checks the fixture);
-        // with 48 spans this transcription gives 0.3735, about the continuous optimum.
+        // The baseline (CasADi + Ipopt, constraints at 201 instants) gives J = 0.37145 at 48
+        // spans, about the continuous optimum (tests/optimal_press_baseline.rs checks the
+        // fixture): the default transcription is within 0.5 % of it, above it (the convex
+        // hull's constraints are sufficient, so a little conservative), and within 0.5 % of
+        // the optimum on twice the spans.
         assert!(
-            r.effort > 0.3735 && r.effort < 0.5106 * 1.005,
+            r.effort > 0.37145 && r.effort < 0.37145 * 1.005,
             "{}",
             r.effort
         );
+        let f = r.solver.refinement.unwrap();
+        assert_eq!(f.spans, 2 * Transcription::default().spans);
+        assert!(f.converged && f.value < r.effort, "{f:?}");
+        assert!(f.relative_change(r.effort) < REFINEMENT_TOLERANCE, "{f:?}");
+        // Every start reaches the same optimum.
+        assert!(r.solver.differing_starts.is_empty(), "{:?}", r.solver);
+        assert!(r.solver.spread < STARTS_AGREE * r.effort, "{:?}", r.solver);
+        assert_eq!(r.solver.converged_starts, 4);
         assert_eq!(r.objective_value, r.effort);
         let hmin = pb.hip_min_rad;
         for k in 0..=5500 {

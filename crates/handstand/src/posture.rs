@@ -58,9 +58,14 @@ impl Posture {
 
     /// Builds a posture from the wrist position, segment angles (radians) and link lengths.
     pub fn from_angles(wrist: Vec2, theta_rad: [f64; 3], lengths_m: [f64; 3]) -> Self {
-        let shoulder = wrist + Vec2::from_angle(theta_rad[0]) * lengths_m[0];
-        let hip = shoulder + Vec2::from_angle(theta_rad[1]) * lengths_m[1];
-        let ankle = hip + Vec2::from_angle(theta_rad[2]) * lengths_m[2];
+        Posture::from_directions(wrist, theta_rad.map(Vec2::from_angle), lengths_m)
+    }
+
+    /// The posture with each link along its unit vector `(cos theta_i, sin theta_i)`.
+    pub fn from_directions(wrist: Vec2, unit: [Vec2; 3], lengths_m: [f64; 3]) -> Self {
+        let shoulder = wrist + unit[0] * lengths_m[0];
+        let hip = shoulder + unit[1] * lengths_m[1];
+        let ankle = hip + unit[2] * lengths_m[2];
         Posture {
             wrist,
             shoulder,

@@ -111,8 +111,13 @@ fn the_effort_optimum_is_no_worse_than_the_baselines() {
     {
         let (r, peak) = solve(c);
         assert!(r.solver.converged, "{}: {:?}", c.name, r.solver);
+        // No worse than the baseline + 0.5 %: it imposes the constraints at 201 instants,
+        // this transcription on the control points (at every instant, a little
+        // conservatively), both near the continuous optimum (0.37 % above on the docstring
+        // case). With GHJF at half the time the baseline's best start stops in a worse local
+        // optimum (J 0.451 against 0.424 here).
         assert!(
-            r.effort <= c.j * 1.005,
+            r.effort <= 1.005 * c.j,
             "{}: J {} vs the baseline's {}",
             c.name,
             r.effort,
@@ -128,10 +133,11 @@ fn the_effort_optimum_is_no_worse_than_the_baselines() {
     }
 }
 
-/// The minimax objectives (log-sum-exp continuation, `optimal_press::solve_minimax`):
-/// converged, the objective no worse than the baseline's + 0.5 %, and the peak over 100 Hz
-/// samples (between our check instants too) within 0.5 % of planche of the baseline's
-/// (for `peak`).
+/// The minimax objectives (the epigraph SQP, `optimal_press::solve_minimax`): converged,
+/// with a KKT residual below 1e-4 (per radian of a control point; 2e-6 for peak, 3e-5 for
+/// peak-flexion when written), the objective no worse than the baseline's + 0.5 %, and
+/// the peak over 100 Hz samples (between our check instants too) within 0.5 % of planche of
+/// the baseline's (for `peak`).
 #[test]
 fn the_peak_optimum_is_no_worse_than_the_baselines() {
     for c in cases()
@@ -139,15 +145,16 @@ fn the_peak_optimum_is_no_worse_than_the_baselines() {
         .filter(|c| c.problem.objective != Objective::Effort)
     {
         let (r, peak) = solve(c);
-        // KNOWN GAP: peak-flexion (extension left free, only 1e-3 J to pick a path) reaches
-        // a far better value than the baseline's but does not meet the 1e-10 convergence
-        // test within the iteration limit; peak does.
         assert!(
-            r.solver.converged || c.problem.objective == Objective::PeakShoulderFlexion,
+            r.solver.converged,
             "{}: {:?} value {}",
+            c.name, r.solver, r.objective_value
+        );
+        assert!(
+            r.solver.kkt_residual.unwrap() < 1e-4,
+            "{}: {:?}",
             c.name,
-            r.solver,
-            r.objective_value
+            r.solver
         );
         assert!(
             r.objective_value <= c.objective_value * 1.005,

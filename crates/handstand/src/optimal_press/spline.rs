@@ -133,6 +133,38 @@ impl Knots {
         [0, 1, 2].map(|d| (0..=DEGREE).map(|j| b.ders[d][j] * c[b.first + j]).sum())
     }
 
+    /// The control points on the finer knot vector `finer` (holding every knot of this one,
+    /// with multiplicities) of the same spline: Boehm's knot insertion (Piegl & Tiller,
+    /// algorithm A5.1), one knot at a time.
+    pub fn refine(&self, c: &[f64], finer: &Knots) -> Vec<f64> {
+        const P: usize = DEGREE;
+        let (mut t, mut c) = (self.t.clone(), c.to_vec());
+        let mut have = 0;
+        for &u in &finer.t {
+            if have < t.len() && t[have] == u {
+                have += 1;
+                continue;
+            }
+            // Insert u after the last knot <= u: span k, t_k <= u < t_{k+1}.
+            let k = t.partition_point(|&x| x <= u) - 1;
+            let mut q = Vec::with_capacity(c.len() + 1);
+            for i in 0..=c.len() {
+                q.push(if i + P <= k {
+                    c[i]
+                } else if i > k {
+                    c[i - 1]
+                } else {
+                    let a = (u - t[i]) / (t[i + P] - t[i]);
+                    a * c[i] + (1.0 - a) * c[i - 1]
+                });
+            }
+            t.insert(k + 1, u);
+            c = q;
+            have += 1;
+        }
+        c
+    }
+
     /// The knot spans of positive length, as (start, end).
     pub fn spans(&self) -> Vec<(f64, f64)> {
         self.t
@@ -182,6 +214,25 @@ mod tests {
                 ((p[1] - m[1]) / (2.0 * h) - v[2]).abs() < 1e-5 * (1.0 + v[2].abs()),
                 "{x}"
             );
+        }
+    }
+
+    #[test]
+    fn refinement_keeps_the_spline() {
+        // Halving every span of [0, t_g] and [t_g, T] inserts a knot in each: the finer
+        // spline with the refined control points is the same function.
+        let (coarse, fine) = (knots(), Knots::with_triple_knot(1.9, 5.5, 8, 14));
+        let c: Vec<f64> = (0..coarse.len())
+            .map(|i| ((i * 7) % 5) as f64 + 0.1 * i as f64)
+            .collect();
+        let f = coarse.refine(&c, &fine);
+        assert_eq!(f.len(), fine.len());
+        for k in 0..=110 {
+            let x = 5.5 * k as f64 / 110.0;
+            let (a, b) = (coarse.eval(&c, x), fine.eval(&f, x));
+            for d in 0..3 {
+                assert!((a[d] - b[d]).abs() < 1e-9 * (1.0 + a[d].abs()), "{x} {d}");
+            }
         }
     }
 
