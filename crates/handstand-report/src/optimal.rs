@@ -53,7 +53,7 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, Figure)> {
         3,
     );
     let sweep = Panel::Lines(LinePanel {
-        title: "peak shoulder torque of the least-effort press".into(),
+        title: "least peak shoulder torque of any press".into(),
         x_label: "hip flexibility limit H_min (deg)".into(),
         y_label: "peak shoulder torque (% of planche)".into(),
         series: done
@@ -77,7 +77,7 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, Figure)> {
     let sweep_fig = Figure::new(
         "fig10",
         "Figure 10. What more hip flexibility buys",
-        "Largest |shoulder torque| of the effort-optimal press (dash-dot, one colour and marker per press) from the film's IP to the handstand in the film's time when the hip may flex down to H_min (a smaller H_min: a more flexible gymnast), the GHJF share kept at the optimum's. Model output.",
+        "The least largest |shoulder torque| any press needs (the press that minimizes it; dash-dot, one colour and marker per press) from the film's IP to the handstand in the film's time when the hip may flex down to H_min (a smaller H_min: a more flexible gymnast), the GHJF share kept at the effort optimum's. Model output.",
         vec![sweep],
         1,
     );
@@ -175,7 +175,7 @@ pub fn section(presses: &[StudiedPress]) -> String {
             );
         }
         out.push_str("</table></div>");
-        out.push_str(&crate::html::wide_table("Peak |shoulder torque| (% of planche) of the effort-optimal press within the hip flexibility limit H_min, and its change per 10&deg; of extra flexion (a negative change: extra flexion lowers the peak)."));
+        out.push_str(&crate::html::wide_table("The least peak |shoulder torque| (% of planche) any press needs within the hip flexibility limit H_min (the press that minimizes its peak), and its change per 10&deg; of extra flexion (a negative change: extra flexion lowers the peak)."));
         out.push_str("<tr><th class=\"l\">press</th>");
         for h in FLEXIBILITY_LIMITS_DEG {
             let _ = write!(out, "<th>H_min {h:.0}&deg;</th>");

@@ -129,11 +129,12 @@ pub const FLEXIBILITY_LIMITS_DEG: [f64; 4] = [15.0, 25.0, 35.0, 45.0];
 /// Samples per second at which optimal presses are analysed in a study.
 pub const OPTIMAL_RATE_HZ: f64 = 100.0;
 
-/// The effort-optimal press at one flexibility limit.
+/// The press of least peak shoulder torque at one flexibility limit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlexibilityPoint {
     pub hip_min_deg: f64,
-    /// Its largest |shoulder torque|, % of planche.
+    /// Its largest |shoulder torque| over the samples, % of planche: the least any press
+    /// within the limit needs.
     pub peak_pct_planche: f64,
     /// Its J, s.
     pub effort: f64,
@@ -142,10 +143,9 @@ pub struct FlexibilityPoint {
 /// The paper's open questions for one press (its Discussion): the press of least effort
 /// from the film's IP to the handstand in the film's time (IP to FP), no deeper pike than the
 /// film's, GHJF when the optimization chooses; and that press again as the hip flexibility
-/// limit goes from 15° to 45° (GHJF share kept at the optimum's), with its effort and peak
-/// shoulder torque. (The press of smallest peak, `Objective::PeakShoulder`, takes seconds a
-/// solve and can stop in a local minimum from one start; the sweep uses the robust effort
-/// optimum, four starts, and reports its peak.)
+/// limit goes from 15° to 45° (GHJF share kept at the optimum's): at each limit the press of
+/// least peak shoulder torque (`Objective::PeakShoulder`, the paper's question being about
+/// the peak), with that peak and its effort.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OptimalAnswers {
     pub optimal: Analysis,
@@ -203,8 +203,9 @@ pub fn optimal_answers(film: &Analysis, subject: &Subject) -> Result<OptimalAnsw
         .iter()
         .filter(|&&h| h.to_radians() < ip.hip_angle_rad)
         .map(|&h| {
-            let o = optimize(&problem(h.to_radians(), GhjfShare::Fixed(best.ghjf_share)))
-                .map_err(OptimalError::Optimize)?;
+            let mut least_peak = problem(h.to_radians(), GhjfShare::Fixed(best.ghjf_share));
+            least_peak.objective = Objective::PeakShoulder;
+            let o = optimize(&least_peak).map_err(OptimalError::Optimize)?;
             let a = o
                 .analyze(subject, OPTIMAL_RATE_HZ)
                 .map_err(OptimalError::Optimize)?;
@@ -502,8 +503,9 @@ mod tests {
         let m = PressMeasures::of(&st.simulation, st.simulation.press_phases().unwrap());
         assert!(m.max_cm_horizontal_m < 1e-9 && m.cm_rise_m > 0.3);
         // The open questions: the optimal press takes the film's time from its IP to the
-        // handstand, and more flexibility (a smaller H_min) never costs effort (the set of
-        // allowed presses only grows; 1e-3 s allows for the solver's tolerance).
+        // handstand, and more flexibility (a smaller H_min) never raises the least peak (the
+        // set of allowed presses only grows; 0.5 % of planche allows for the samples falling
+        // between the solver's check instants).
         let ans = optimal_answers(&st.film, &s).unwrap();
         let film_phases = st.film.press_phases().unwrap();
         let film_time =
@@ -524,7 +526,11 @@ mod tests {
             );
         }
         for w in ans.flexibility.windows(2) {
-            assert!(w[0].effort <= w[1].effort + 1e-3, "{:?}", ans.flexibility);
+            assert!(
+                w[0].peak_pct_planche <= w[1].peak_pct_planche + 0.5,
+                "{:?}",
+                ans.flexibility
+            );
         }
         let norm = over_normalized_time(&st.simulation, 11, |f| f.time_s);
         assert!(
