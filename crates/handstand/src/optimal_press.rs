@@ -567,9 +567,9 @@ struct Transcribed {
 
 /// Makes H'(t_g) = 0 hold exactly (H closes up to GHJF and opens after, and is C² there):
 /// the control point with the largest weight in H'(t_g) that is an unknown becomes the
-/// affine function of the others that zeroes it. The unknown it was is left unused (the
-/// Gauss-Newton Hessian is regularized). None when the points are all fixed.
-fn tie_hip_rate_at_ghjf(knots: &Knots, t_g: f64, hip: &mut [Slot]) -> Option<()> {
+/// affine function of the others that zeroes it; returns the unknown it was, now unused.
+/// None when the points are all fixed.
+fn tie_hip_rate_at_ghjf(knots: &Knots, t_g: f64, hip: &mut [Slot]) -> Option<usize> {
     let b = knots.basis(t_g);
     let weights: Vec<(usize, f64)> = (0..=DEGREE)
         .map(|j| (b.first + j, b.ders[1][j]))
@@ -593,8 +593,27 @@ fn tie_hip_rate_at_ghjf(knots: &Knots, t_g: f64, hip: &mut [Slot]) -> Option<()>
             next += 1;
         }
     }
+    let Slot::Unknown(freed) = hip[tied] else {
+        return None;
+    };
     hip[tied] = Slot::Tied { constant, terms };
-    Some(())
+    Some(freed)
+}
+
+/// Renumbers the unknowns above `freed` one down, so that none is left unused (an unused
+/// unknown would make the QPs' Hessian singular).
+fn renumber_without(slots: &mut [Vec<Slot>; 2], freed: usize) {
+    let shift = |u: usize| if u > freed { u - 1 } else { u };
+    for slot in slots.iter_mut().flatten() {
+        *slot = match *slot {
+            Slot::Unknown(u) => Slot::Unknown(shift(u)),
+            Slot::Tied { constant, terms } => Slot::Tied {
+                constant,
+                terms: terms.map(|(u, w)| (shift(u), w)),
+            },
+            fixed => fixed,
+        };
+    }
 }
 
 /// An affine function of the unknowns: `sum coef * slot`.
@@ -628,14 +647,15 @@ impl Transcribed {
                 .collect()
         };
         let mut slots = [spline(pb.ip_shoulder_rad, PI), spline(pb.ip_hip_rad, PI)];
-        tie_hip_rate_at_ghjf(&knots, t_g, &mut slots[1])
+        let freed = tie_hip_rate_at_ghjf(&knots, t_g, &mut slots[1])
             .ok_or(OptimizeError::TranscriptionTooSmall { spans })?;
+        renumber_without(&mut slots, freed);
         let mut tr = Transcribed {
             knots,
             t_g,
             hip_min_rad: pb.hip_min_rad,
             slots,
-            unknowns: next,
+            unknowns: next - 1,
             rows: Vec::new(),
             quadrature: Vec::new(),
             checks: Vec::new(),
@@ -2064,8 +2084,14 @@ mod tests {
                 "start {k}"
             );
         }
-        // 20 spans + 7 control points per spline, 3 fixed at each end.
-        assert_eq!(tr.unknowns, 2 * (27 - 6));
+        // 20 spans + 7 control points per spline, 3 fixed at each end, one tied; every
+        // unknown is used.
+        assert_eq!(tr.unknowns, 2 * (27 - 6) - 1);
+        let mut used = vec![false; tr.unknowns];
+        for slot in tr.slots.iter().flatten() {
+            slot.affine().1.iter().for_each(|&(u, _)| used[u] = true);
+        }
+        assert!(used.iter().all(|&u| u));
         // A row per pair of neighbouring control points but between two fixed ones: 26 - 4
         // for S; 28 - 4 for H split at GHJF (two more points), less the pair on either side
         // of H(t_g), zero since the tie makes H'(t_g) zero; then the limit.
