@@ -233,6 +233,10 @@ pub struct PressProblem {
     pub objective: Objective,
     pub transcription: Transcription,
     pub solver: SolverOptions,
+    /// A motion to start from instead of the starting guesses (S and H sampled at the control
+    /// points, within the limits): a neighbouring problem's optimum, e.g. the previous limit
+    /// of a sweep. Then only it is solved, on the full spans.
+    pub warm_start: Option<PressMotion>,
 }
 
 impl PressProblem {
@@ -254,6 +258,7 @@ impl PressProblem {
             objective: Objective::Effort,
             transcription: Transcription::default(),
             solver: SolverOptions::default(),
+            warm_start: None,
         }
     }
 }
@@ -1510,21 +1515,26 @@ fn solve_objective(
     }
 }
 
-/// The objective's solve on `tr` from its optimum on another transcription: its S and H
-/// sampled at the control points (`Transcribed::unknowns_of`, which keeps them feasible).
+/// The objective's solve on `tr` from a motion (S and H of t, e.g. an optimum on another
+/// transcription): sampled at the control points (`Transcribed::unknowns_of`, which keeps
+/// them feasible).
 fn solve_from_motion(
     pb: &PressProblem,
     tr: &Transcribed,
     planche: f64,
-    from: &Transcribed,
-    p: &[f64],
+    motion: impl Fn(f64) -> (f64, f64),
 ) -> Option<Outcome> {
-    let [s, h] = from.controls(p);
-    let start = tr.unknowns_of(|t| (from.knots.eval(&s, t)[0], from.knots.eval(&h, t)[0]));
+    let start = tr.unknowns_of(motion);
     if !tr.feasible(&start) {
         return None;
     }
     solve_objective(pb, tr, planche, start)
+}
+
+/// S and H of t of the spline motion with unknowns `p` on `tr`.
+fn motion_of<'a>(tr: &'a Transcribed, p: &[f64]) -> impl Fn(f64) -> (f64, f64) + 'a {
+    let [s, h] = tr.controls(p);
+    move |t| (tr.knots.eval(&s, t)[0], tr.knots.eval(&h, t)[0])
 }
 
 /// The optimum on twice the spans, from the one found: the transcription's error is about
@@ -1537,7 +1547,7 @@ fn refined(
 ) -> Result<Refinement, OptimizeError> {
     let spans = 2 * pb.transcription.spans;
     let fine = Transcribed::new(pb, share, spans)?;
-    let out = solve_from_motion(pb, &fine, planche, &sol.tr, &sol.best.p)
+    let out = solve_from_motion(pb, &fine, planche, motion_of(&sol.tr, &sol.best.p))
         .ok_or(OptimizeError::NoStart)?;
     Ok(Refinement {
         spans,
@@ -1585,6 +1595,21 @@ fn solve_share(
 ) -> Result<ShareSolution, OptimizeError> {
     let spans = pb.transcription.spans;
     let tr = Transcribed::new(pb, share, spans)?;
+    if let Some(m) = &pb.warm_start {
+        let joints = |t: f64| {
+            let j = m.joints(t * m.duration_s() / pb.time_s);
+            (j.shoulder[0], j.hip[0])
+        };
+        let best = solve_from_motion(pb, &tr, planche, joints).ok_or(OptimizeError::NoStart)?;
+        return Ok(ShareSolution {
+            tr,
+            converged_starts: usize::from(best.converged),
+            best,
+            starts: 1,
+            spread: 0.0,
+            differing_starts: vec![],
+        });
+    }
     let coarse = if coarse_spans(spans) < spans {
         Some(Transcribed::new(pb, share, coarse_spans(spans))?)
     } else {
@@ -1616,7 +1641,7 @@ fn solve_share(
         None => distinct.iter().map(|&i| Some(seeds[i].1.clone())).collect(),
         Some(c) => distinct
             .par_iter()
-            .map(|&i| solve_from_motion(pb, &tr, planche, c, &seeds[i].1.p))
+            .map(|&i| solve_from_motion(pb, &tr, planche, motion_of(c, &seeds[i].1.p)))
             .collect(),
     };
     // Each start's final outcome: that of the distinct optimum its coarse one agreed with.
@@ -2165,6 +2190,28 @@ mod tests {
         );
         assert!((b.shoulder[0] - PI).abs() < 1e-14 && (b.hip[0] - PI).abs() < 1e-14);
         assert!(a.shoulder[1].abs() + a.shoulder[2].abs() + b.hip[1].abs() + b.hip[2].abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_warm_start_solves_from_the_motion_given() {
+        // From the problem's own optimum: the same optimum in a few iterations, one start.
+        // From it with a deeper limit allowed: no worse (the motion still meets the limit).
+        let pb = problem();
+        let cold = optimize(&pb).unwrap();
+        let mut warm = pb.clone();
+        warm.warm_start = Some(cold.motion.clone());
+        let again = optimize(&warm).unwrap();
+        assert_eq!((again.solver.starts, again.solver.converged_starts), (1, 1));
+        assert!(
+            (again.effort - cold.effort).abs() < 1e-6 * cold.effort,
+            "{} vs {}",
+            again.effort,
+            cold.effort
+        );
+        assert!(again.solver.iterations < cold.solver.iterations);
+        warm.hip_min_rad = 25f64.to_radians();
+        let deeper = optimize(&warm).unwrap();
+        assert!(deeper.solver.converged && deeper.effort <= cold.effort + 1e-9);
     }
 
     #[test]

@@ -145,7 +145,7 @@ pub struct FlexibilityPoint {
 /// film's, GHJF when the optimization chooses; and that press again as the hip flexibility
 /// limit goes from 15° to 45° (GHJF share kept at the optimum's): at each limit the press of
 /// least peak shoulder torque (`Objective::PeakShoulder`, the paper's question being about
-/// the peak), with that peak and its effort.
+/// the peak), with that peak and its effort, solved from 45° down, each from the last.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OptimalAnswers {
     pub optimal: Analysis,
@@ -199,23 +199,30 @@ pub fn optimal_answers(film: &Analysis, subject: &Subject) -> Result<OptimalAnsw
     let optimal = best
         .analyze(subject, OPTIMAL_RATE_HZ)
         .map_err(OptimalError::Optimize)?;
-    let flexibility = FLEXIBILITY_LIMITS_DEG
+    // From the stiffest limit down, each limit's least-peak press warm-started from the
+    // previous one's, which meets the new (looser) limit too: the least peak can only fall.
+    let mut flexibility = Vec::with_capacity(FLEXIBILITY_LIMITS_DEG.len());
+    let mut previous: Option<OptimalPress> = None;
+    for &h in FLEXIBILITY_LIMITS_DEG
         .iter()
+        .rev()
         .filter(|&&h| h.to_radians() < ip.hip_angle_rad)
-        .map(|&h| {
-            let mut least_peak = problem(h.to_radians(), GhjfShare::Fixed(best.ghjf_share));
-            least_peak.objective = Objective::PeakShoulder;
-            let o = optimize(&least_peak).map_err(OptimalError::Optimize)?;
-            let a = o
-                .analyze(subject, OPTIMAL_RATE_HZ)
-                .map_err(OptimalError::Optimize)?;
-            Ok(FlexibilityPoint {
-                hip_min_deg: h,
-                peak_pct_planche: a.shoulder_peak().pct_planche.abs(),
-                effort: o.effort,
-            })
-        })
-        .collect::<Result<_, OptimalError>>()?;
+    {
+        let mut least_peak = problem(h.to_radians(), GhjfShare::Fixed(best.ghjf_share));
+        least_peak.objective = Objective::PeakShoulder;
+        least_peak.warm_start = previous.as_ref().map(|o| o.motion.clone());
+        let o = optimize(&least_peak).map_err(OptimalError::Optimize)?;
+        let a = o
+            .analyze(subject, OPTIMAL_RATE_HZ)
+            .map_err(OptimalError::Optimize)?;
+        flexibility.push(FlexibilityPoint {
+            hip_min_deg: h,
+            peak_pct_planche: a.shoulder_peak().pct_planche.abs(),
+            effort: o.effort,
+        });
+        previous = Some(o);
+    }
+    flexibility.reverse();
     Ok(OptimalAnswers {
         optimal,
         ghjf_share: best.ghjf_share,
