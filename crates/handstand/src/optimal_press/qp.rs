@@ -145,7 +145,11 @@ pub fn solve(
                     .min_by(|a, b| a.1.total_cmp(&b.1))
             };
             match leaving {
-                Some((k, lmin)) if negative(lmin) => w.remove(k),
+                Some((k, lmin)) if negative(lmin) => {
+                    if !w.remove(k) {
+                        return Err(QpError::IterationLimit);
+                    }
+                }
                 _ => {
                     let mut order: Vec<usize> = (0..w.rows.len()).collect();
                     order.sort_by_key(|&k| w.rows[k]);
@@ -266,8 +270,10 @@ impl<'a> WorkingSet<'a> {
         true
     }
 
-    /// Drops the `k`-th row held and refactors the Schur complement.
-    fn remove(&mut self, k: usize) {
+    /// Drops the `k`-th row held and refactors the Schur complement; false if rounding
+    /// left it not positive definite (the rows kept were independent with the removed one,
+    /// so without it too, but only up to rounding).
+    fn remove(&mut self, k: usize) -> bool {
         let i = self.rows.remove(k);
         self.member[i] = false;
         self.u.remove(k);
@@ -280,9 +286,11 @@ impl<'a> WorkingSet<'a> {
                 s[b * m + a] = v;
             }
         }
-        // The rows kept were independent with the removed one, so without it too.
-        let l = cholesky(&s, m).unwrap_or_else(|| vec![1.0; m * m]);
+        let Some(l) = cholesky(&s, m) else {
+            return false;
+        };
         self.chol = (0..m).map(|a| l[a * m..a * m + a + 1].to_vec()).collect();
+        true
     }
 
     /// The step of the equality-constrained QP on the working set and its multipliers:
