@@ -1178,9 +1178,20 @@ fn solve_minimax(
     (0..n).for_each(|i| b[i * n + i] += 1e-3 * mean.max(1e-12) + 1e-8);
     let mut working: Vec<QpRow> = Vec::new();
     let mut kkt = f64::INFINITY;
+    let mut at_p: Option<(f64, Vec<f64>, Vec<MinimaxTerm>)> = None;
     for it in 1..=opts.max_iterations {
-        let (j, gj, _) = effort_model(tr, model, planche, &p)?;
-        let vals = minimax_values(tr, model, planche, objective, &p, true)?;
+        // J, its gradient and the values with theirs at p: from the step that accepted p.
+        let (j, gj, vals) = match at_p.take() {
+            Some(known) => known,
+            None => {
+                let (j, gj, _) = effort_model(tr, model, planche, &p)?;
+                (
+                    j,
+                    gj,
+                    minimax_values(tr, model, planche, objective, &p, true)?,
+                )
+            }
+        };
         let top = top_of(&vals);
         let f = top + eps * j;
         let qp = EpigraphQp::new(tr, &p, &vals, top, radius);
@@ -1215,7 +1226,7 @@ fn solve_minimax(
         let (mu, lambda) = qp.multipliers(&sol);
         let lagrangian = |gj: &[f64], vals: &[MinimaxTerm]| {
             let mut l: Vec<f64> = gj.iter().map(|x| eps * x).collect();
-            for (&(k, m), _) in mu.iter().zip(0..) {
+            for &(k, m) in &mu {
                 for &(u, x) in &vals[k].1 {
                     l[u] += m * x;
                 }
@@ -1251,7 +1262,7 @@ fn solve_minimax(
             radius *= 2.0;
         }
         if ratio > 0.1 {
-            let (_, gj2, _) = effort_model(tr, model, planche, &trial)?;
+            let (j2, gj2, _) = effort_model(tr, model, planche, &trial)?;
             let vals2 = minimax_values(tr, model, planche, objective, &trial, true)?;
             let y: Vec<f64> = lagrangian(&gj2, &vals2)
                 .iter()
@@ -1260,6 +1271,7 @@ fn solve_minimax(
                 .collect();
             damped_bfgs(&mut b, n, d, &y);
             p = trial;
+            at_p = Some((j2, gj2, vals2));
         }
         if radius < 1e-12 {
             break;

@@ -75,6 +75,27 @@ pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
     }
 }
 
+/// `G^-1` (row major) by its Cholesky factor, or `NotConvex`.
+fn inverse(g: &[f64], n: usize) -> Result<Vec<f64>, QpError> {
+    let l = cholesky(g, n).ok_or(QpError::NotConvex)?;
+    let mut ginv = vec![0.0; n * n];
+    for j in 0..n {
+        let mut e = vec![0.0; n];
+        e[j] = 1.0;
+        cholesky_solve(&l, n, &mut e);
+        for i in 0..n {
+            ginv[i * n + j] = e[i];
+        }
+    }
+    Ok(ginv)
+}
+
+/// Row `r` holds with equality at `x`, to rounding relative to its size.
+fn is_active(r: &Row, x: &[f64]) -> bool {
+    let scale = 1.0 + r.bound.abs() + r.coef.iter().map(|c| c.abs()).sum::<f64>();
+    (r.dot(x) - r.bound).abs() <= 1e-11 * scale
+}
+
 /// Degenerate steps in a row after which rows leave by Bland's rule (anti-cycling).
 const DEGENERATE_RUN: usize = 50;
 
@@ -88,24 +109,13 @@ pub fn solve(
     working: &[usize],
 ) -> Result<QpSolution, QpError> {
     let n = c.len();
-    let l = cholesky(g, n).ok_or(QpError::NotConvex)?;
-    let mut ginv = vec![0.0; n * n];
-    for j in 0..n {
-        let mut e = vec![0.0; n];
-        e[j] = 1.0;
-        cholesky_solve(&l, n, &mut e);
-        for i in 0..n {
-            ginv[i * n + j] = e[i];
-        }
-    }
-    let scale = |r: &Row| 1.0 + r.bound.abs() + r.coef.iter().map(|c| c.abs()).sum::<f64>();
-    let active_tol = |r: &Row, x: &[f64]| (r.dot(x) - r.bound).abs() <= 1e-11 * scale(r);
+    let ginv = inverse(g, n)?;
     let mut x = x0;
     let mut w = WorkingSet::new(&ginv, n, rows);
     let mut start: Vec<usize> = working
         .iter()
         .copied()
-        .filter(|&i| i < rows.len() && active_tol(&rows[i], &x))
+        .filter(|&i| i < rows.len() && is_active(&rows[i], &x))
         .collect();
     start.sort_unstable();
     start.dedup();
@@ -336,23 +346,12 @@ pub fn solve_v1(
     working: &[usize],
 ) -> Result<QpSolution, QpError> {
     let n = c.len();
-    let l = cholesky(g, n).ok_or(QpError::NotConvex)?;
-    let mut ginv = vec![0.0; n * n];
-    for j in 0..n {
-        let mut e = vec![0.0; n];
-        e[j] = 1.0;
-        cholesky_solve(&l, n, &mut e);
-        for i in 0..n {
-            ginv[i * n + j] = e[i];
-        }
-    }
-    let scale = |r: &Row| 1.0 + r.bound.abs() + r.coef.iter().map(|c| c.abs()).sum::<f64>();
-    let active_tol = |r: &Row, x: &[f64]| (r.dot(x) - r.bound).abs() <= 1e-11 * scale(r);
+    let ginv = inverse(g, n)?;
     let mut x = x0;
     let mut w: Vec<usize> = working
         .iter()
         .copied()
-        .filter(|&i| active_tol(&rows[i], &x))
+        .filter(|&i| is_active(&rows[i], &x))
         .collect();
     w.sort_unstable();
     w.dedup();
