@@ -77,7 +77,7 @@ pub fn figures(presses: &[StudiedPress]) -> Vec<(String, Figure)> {
     let sweep_fig = Figure::new(
         "fig10",
         "Figure 10. What more hip flexibility buys",
-        "The least largest |shoulder torque| any press needs (the press that minimizes it; dash-dot, one colour and marker per press) from the film's IP to the handstand in the film's time when the hip may flex down to H_min (a smaller H_min: a more flexible gymnast), the GHJF share kept at the effort optimum's. Model output.",
+        "The smallest peak |shoulder torque| any press needs (the press that minimizes its peak; dash-dot, one colour and marker per press) from the film's IP to the handstand in the film's time when the hip may flex down to H_min (a smaller H_min: a more flexible gymnast), the GHJF share kept at the effort optimum's. Model output.",
         vec![sweep],
         1,
     );
