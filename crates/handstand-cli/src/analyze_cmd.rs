@@ -410,19 +410,20 @@ pub fn declares_synthetic(path: &Path) -> bool {
             .any(|l| l.to_ascii_uppercase().contains("SYNTHETIC"))
 }
 
-/// The trials named on the command line: files as given; a folder of trial files (.csv,
-/// .trc, .c3d) or videos (.mp4, .mov, ...) expands to them, in name order; any other folder
-/// is one recording (OpenPose JSON files, or numbered image frames).
+/// The trials named on the command line: files as given; an OpenPose folder (per-frame JSON
+/// files, `handstand_io::read::is_openpose_folder`) is one recording; any other folder of
+/// trial files (.csv, .trc, .c3d, MediaPipe .json) or videos (.mp4, .mov, ...) expands to
+/// them, in name order; a folder of neither is one recording (numbered image frames).
 pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Failure> {
     let mut out = Vec::new();
     for p in paths {
-        if p.is_dir() {
+        if p.is_dir() && !handstand_io::read::is_openpose_folder(p) {
             let mut files: Vec<PathBuf> = std::fs::read_dir(p)
                 .map_err(|e| io_failure(p, "read the folder", e))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|f| {
                     f.extension().is_some_and(|x| {
-                        ["csv", "trc", "c3d"]
+                        handstand_io::read::TRIAL_FILE_EXTENSIONS
                             .iter()
                             .chain(&handstand_video::frames::VIDEO_EXTENSIONS)
                             .any(|k| x.eq_ignore_ascii_case(k))

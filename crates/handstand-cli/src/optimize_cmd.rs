@@ -8,11 +8,10 @@ use crate::failure::Failure;
 use clap::{Args, ValueEnum};
 use handstand::analysis::Analysis;
 use handstand::optimal_press::{
-    optimize, GhjfShare, Objective, OptimalPress, PressProblem, SolverOptions, Transcription,
-    REFINEMENT_TOLERANCE, STARTS_AGREE,
+    optimize, FilmPress, GhjfShare, Objective, OptimalPress, PressProblem, SolverOptions,
+    Transcription, REFINEMENT_TOLERANCE, STARTS_AGREE,
 };
 use handstand::plausibility::{press_time_plausible, PLAUSIBLE_PRESS_TIME_S};
-use handstand::segments::BodyModel;
 use handstand_io::subject_toml::read_subject;
 use handstand_io::summary::{
     ObjectiveSummary, OptimizationSummary, RefinementSummary, SolverSummary, Summary,
@@ -38,9 +37,11 @@ pub struct OptimizeArgs {
     #[arg(long, short)]
     pub subject: PathBuf,
 
-    /// A digitized press (any format `analyze` reads) to take the link lengths, the IP
-    /// posture, the time from IP to FP and the smallest hip angle from, analysed as `analyze`
-    /// does (its options below). --time, --ip-shoulder, --ip-hip and --hip-min override.
+    /// A digitized press (any format `analyze` reads) to take the press like it from, as
+    /// `strength` and `study` do: the link lengths, the posture at IP, the time from IP to FP
+    /// and the film's deepest pike between them (its first or last frame where IP or FP was not
+    /// found, with a warning). Analysed as `analyze` does (its options below); --time,
+    /// --ip-shoulder, --ip-hip and --hip-min override.
     #[arg(long)]
     pub like: Option<PathBuf>,
 
@@ -58,7 +59,8 @@ pub struct OptimizeArgs {
     pub ip_hip: Option<f64>,
 
     /// Smallest hip angle allowed (the flexibility limit), degrees; at most the IP hip angle.
-    /// Required without --like (with it: the film's hip angle at GHJF).
+    /// Required without --like (with it: the film's smallest hip angle from IP to FP, its
+    /// angle at GHJF).
     #[arg(long)]
     pub hip_min: Option<f64>,
 
@@ -128,19 +130,12 @@ pub fn parse_share(s: &str) -> Result<GhjfShare, String> {
     })
 }
 
-/// What the film says, for `--like`: its body, IP posture (rad), time IP to FP, hip at GHJF.
-struct FromFilm {
-    model: BodyModel,
-    ip_rad: (f64, f64),
-    time_s: f64,
-    hip_min_rad: f64,
-}
-
+/// The press like the film, for `--like` (`PressProblem::like_film`), and the film's context.
 fn from_film(
     args: &OptimizeArgs,
     path: &std::path::Path,
     subject: &handstand_io::subject_toml::LoadedSubject,
-) -> Result<(FromFilm, SummaryContext), Failure> {
+) -> Result<(FilmPress, SummaryContext), Failure> {
     let loaded = crate::input::load_trial(
         path,
         &args.input.formats,
@@ -153,29 +148,8 @@ fn from_film(
         &args.input.analysis_options(),
     )
     .map_err(|e| placed(path, &loaded, subject, e))?;
-    let phases = film.press_phases().ok_or_else(|| {
-        Failure(format!(
-            "{}: --like needs a whole press: {}",
-            path.display(),
-            film.phases
-                .not_found
-                .iter()
-                .map(|(event, why)| format!("{event} not found ({why})"))
-                .collect::<Vec<_>>()
-                .join("; ")
-        ))
-    })?;
-    let f = |k: usize| &film.frames[k];
     let ctx = context(path, &loaded, subject, declares_synthetic(path));
-    Ok((
-        FromFilm {
-            model: film.model,
-            ip_rad: (f(phases.ip).shoulder_angle_rad, f(phases.ip).hip_angle_rad),
-            time_s: f(phases.fp).time_s - f(phases.ip).time_s,
-            hip_min_rad: f(phases.ghjf).hip_angle_rad,
-        },
-        ctx,
-    ))
+    Ok((PressProblem::like_film(&film), ctx))
 }
 
 fn lengths_from_subject(
@@ -195,8 +169,11 @@ fn lengths_from_subject(
     Ok(out)
 }
 
-/// The problem from the options (and the film), each option overriding the film.
-fn problem(args: &OptimizeArgs) -> Result<(PressProblem, Option<SummaryContext>), Failure> {
+/// The problem from the options (and the film), each option overriding the film; with what
+/// was assumed of a film without IP or FP.
+fn problem(
+    args: &OptimizeArgs,
+) -> Result<(PressProblem, Option<SummaryContext>, Vec<String>), Failure> {
     let subject = read_subject(&args.subject)?;
     let (film, ctx) = match &args.like {
         Some(path) => {
@@ -205,7 +182,8 @@ fn problem(args: &OptimizeArgs) -> Result<(PressProblem, Option<SummaryContext>)
         }
         None => (None, None),
     };
-    let model = match &film {
+    let like = film.as_ref().map(|f| &f.problem);
+    let model = match like {
         Some(f) => f.model,
         None => {
             let lengths = lengths_from_subject(&args.subject, &subject.subject)?;
@@ -221,22 +199,14 @@ fn problem(args: &OptimizeArgs) -> Result<(PressProblem, Option<SummaryContext>)
             .ok_or_else(|| Failure(format!("give {option} (or --like a film to take it from)")))
     };
     let rad = |v: Option<f64>| v.map(f64::to_radians);
-    let time_s = need(args.time, film.as_ref().map(|f| f.time_s), "--time")?;
+    let time_s = need(args.time, like.map(|f| f.time_s), "--time")?;
     let ip_shoulder = need(
         rad(args.ip_shoulder),
-        film.as_ref().map(|f| f.ip_rad.0),
+        like.map(|f| f.ip_shoulder_rad),
         "--ip-shoulder",
     )?;
-    let ip_hip = need(
-        rad(args.ip_hip),
-        film.as_ref().map(|f| f.ip_rad.1),
-        "--ip-hip",
-    )?;
-    let hip_min = need(
-        rad(args.hip_min),
-        film.as_ref().map(|f| f.hip_min_rad),
-        "--hip-min",
-    )?;
+    let ip_hip = need(rad(args.ip_hip), like.map(|f| f.ip_hip_rad), "--ip-hip")?;
+    let hip_min = need(rad(args.hip_min), like.map(|f| f.hip_min_rad), "--hip-min")?;
     let mut pb = PressProblem::new(
         model,
         time_s,
@@ -248,11 +218,11 @@ fn problem(args: &OptimizeArgs) -> Result<(PressProblem, Option<SummaryContext>)
     pb.transcription.spans = args.spans;
     pb.solver.starts = args.starts;
     pb.solver.refine = true;
-    Ok((pb, ctx))
+    Ok((pb, ctx, film.map(|f| f.notes).unwrap_or_default()))
 }
 
 pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
-    let (pb, film_ctx) = problem(args)?;
+    let (pb, film_ctx, film_notes) = problem(args)?;
     let subject = read_subject(&args.subject)?;
     let started = Instant::now();
     let press: OptimalPress =
@@ -266,6 +236,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), Failure> {
         None => "optimal press".to_string(),
     };
     let mut input_warnings = subject.warnings.clone();
+    input_warnings.extend(film_notes);
     let time_source = if args.time.is_some() {
         "--time"
     } else {

@@ -545,3 +545,57 @@ fn opensim_outputs_are_written() {
         second.peak_shoulder_pct_planche
     );
 }
+
+#[test]
+fn a_folder_of_mediapipe_json_files_is_a_folder_of_trials() {
+    // MediaPipe JSON holds a whole trial per file; OpenPose JSON one frame per file. A folder
+    // of the first is a batch, each file its own trial (and its own subject file beside it).
+    let (t, p) = press();
+    let dir = scratch("fmt_mediapipe_json_folder");
+    let (w, h) = (1920.0, 1080.0);
+    let frames: Vec<String> = t
+        .iter()
+        .zip(&p)
+        .map(|(tk, j)| {
+            // 33 landmarks, unseen but for the right wrist, shoulder, hip and ankle.
+            let mut lms = vec![String::from("{\"x\":0,\"y\":0,\"visibility\":0}"); 33];
+            for (q, k) in j.iter().zip([16, 12, 24, 28]) {
+                let (x, y) = to_px(*q);
+                lms[k] = format!("{{\"x\":{},\"y\":{},\"visibility\":0.98}}", x / w, y / h);
+            }
+            format!(
+                "{{\"timestamp_ms\":{},\"landmarks\":[{}]}}",
+                tk * 1000.0,
+                lms.join(",")
+            )
+        })
+        .collect();
+    for name in ["take1", "take2"] {
+        std::fs::write(
+            dir.join(format!("{name}.json")),
+            format!("[{}]", frames.join(",")),
+        )
+        .unwrap();
+        std::fs::copy(example("subject2.toml"), dir.join(format!("{name}.toml"))).unwrap();
+    }
+    let out = scratch("fmt_mediapipe_json_folder_out");
+    ok(&[
+        "analyze",
+        s(&dir),
+        "--image-size",
+        "1920x1080",
+        "--scale",
+        "0.002",
+        "--out",
+        s(&out),
+        "-q",
+    ]);
+    let (_, rows) = csv(&out.join("trials.csv"));
+    assert_eq!(
+        rows.iter().map(|r| r[1].as_str()).collect::<Vec<_>>(),
+        ["take1", "take2"]
+    );
+    for name in ["take1", "take2"] {
+        agrees(&summary(&out.join(name).join("summary.json")), 0.01);
+    }
+}

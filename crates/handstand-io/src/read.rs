@@ -221,6 +221,40 @@ pub const HAMPEL_FLOOR_M: f64 = 0.002;
 /// Lowest OpenPose confidence or MediaPipe visibility that counts as seen, by default.
 pub const DEFAULT_MIN_CONFIDENCE: f64 = 0.3;
 
+/// Extensions of the files a folder of trials holds (video aside): each is one trial.
+pub const TRIAL_FILE_EXTENSIONS: [&str; 4] = ["csv", "trc", "c3d", "json"];
+
+/// Whether `dir` is one OpenPose trial, a folder of per-frame JSON files, rather than a folder
+/// of trials: a JSON file is named as OpenPose names its frames (`..._keypoints.json`), or
+/// the first (by name) is an object with a `people` list, as every OpenPose frame is. A MediaPipe JSON file (a list of frames, or an object with `frames`) is
+/// a whole trial, and a folder of those is a folder of trials.
+pub fn is_openpose_folder(dir: &Path) -> bool {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return false;
+    };
+    let mut json: Vec<std::path::PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        })
+        .collect();
+    json.sort();
+    let named_as_frames = json.iter().any(|p| {
+        p.file_name().is_some_and(|n| {
+            n.to_string_lossy()
+                .to_ascii_lowercase()
+                .ends_with("_keypoints.json")
+        })
+    });
+    named_as_frames
+        || json
+            .first()
+            .and_then(|first| std::fs::read_to_string(first).ok())
+            .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
+            .is_some_and(|v| v.get("people").is_some_and(serde_json::Value::is_array))
+}
+
 /// The format of `path`: folders are OpenPose; otherwise by extension, and for CSV by its
 /// header.
 pub fn detect_format(path: &Path, text_head: &str) -> Format {

@@ -1,8 +1,7 @@
 //! Balance over the hands and the planche reference torque (docs/MODEL.md §5).
 
-use crate::center_of_mass::center_of_mass;
-use crate::posture::{segment_angles_from_joints, Posture};
-use crate::segments::BodyModel;
+use crate::center_of_mass::link_center;
+use crate::segments::{BodyModel, Link};
 use crate::vec2::{Vec2, G_M_S2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -34,11 +33,32 @@ pub fn wrist_angle_for_cm_offset(
     hip_rad: f64,
     cm_x_m: f64,
 ) -> Option<f64> {
-    let theta = segment_angles_from_joints(0.0, shoulder_rad, hip_rad);
-    let posture = Posture::from_angles(Vec2::ZERO, theta, model.links.map(|l| l.length_m));
-    let c0 = center_of_mass(model, &posture);
+    chain_wrist_angle_for_cm_offset(&model.links, &[shoulder_rad, hip_rad], cm_x_m)
+}
+
+/// [`wrist_angle_for_cm_offset`] for a chain of any number of links (docs/CHAIN.md): the
+/// pin's segment angle that puts the CM at horizontal offset `cm_x_m` from the pin, above it,
+/// for the inner joint angles `joint_angles_rad` (one fewer than the links). Still closed
+/// form: with the joint angles fixed the chain is rigid, and its CM turns with theta1.
+pub fn chain_wrist_angle_for_cm_offset(
+    links: &[Link],
+    joint_angles_rad: &[f64],
+    cm_x_m: f64,
+) -> Option<f64> {
+    debug_assert_eq!(joint_angles_rad.len() + 1, links.len());
+    // The CM with theta1 = 0, walking the chain without building it.
+    let (mut joint, mut theta, mut weighted) = (Vec2::ZERO, 0.0, Vec2::ZERO);
+    for (i, link) in links.iter().enumerate() {
+        if i > 0 {
+            theta = theta + PI - joint_angles_rad[i - 1];
+        }
+        let distal = joint + Vec2::from_angle(theta) * link.length_m;
+        weighted += link_center(link, joint, distal) * link.mass_kg;
+        joint = distal;
+    }
+    let c0 = weighted / links.iter().map(|l| l.mass_kg).sum::<f64>();
     let rho = c0.norm();
-    if rho <= 1e-12 * model.links.iter().map(|l| l.length_m).sum::<f64>() || cm_x_m.abs() >= rho {
+    if rho <= 1e-12 * links.iter().map(|l| l.length_m).sum::<f64>() || cm_x_m.abs() >= rho {
         return None;
     }
     Some(((cm_x_m / rho).acos() - c0.angle()).rem_euclid(TAU))
@@ -86,8 +106,25 @@ pub fn balance_wrist_angle_for_posture(theta1_rad: f64, cm_from_wrist: Vec2) -> 
 /// Negative (clockwise) for a gymnast facing +x; normalized shoulder torque is
 /// `100 T_shoulder / T_planche`, so a planche-like effort is +100 %.
 pub fn planche_torque_nm(model: &BodyModel) -> f64 {
-    let [_, trunk, legs] = model.links;
-    -G_M_S2 * (trunk.mass_kg * trunk.com_m + legs.mass_kg * (trunk.length_m + legs.com_m))
+    chain_planche_torque_nm(&model.links, 1)
+}
+
+/// The planche-style reference torque at joint `joint` of a chain of any number of links
+/// (docs/CHAIN.md): the torque that holds every link distal to it horizontal behind it
+/// (theta = pi), at rest,
+///
+/// ```text
+/// T_planche,j = -g sum_{k >= j} m_k (l_j + ... + l_{k-1} + r_k)
+/// ```
+///
+/// Joint 1 of the three-link chain is the shoulder: [`planche_torque_nm`].
+pub fn chain_planche_torque_nm(links: &[Link], joint: usize) -> f64 {
+    let (mut reach_m, mut moment) = (0.0, 0.0);
+    for link in &links[joint..] {
+        moment += link.mass_kg * (reach_m + link.com_m);
+        reach_m += link.length_m;
+    }
+    -G_M_S2 * moment
 }
 
 /// `100 T / T_planche`.
@@ -98,6 +135,8 @@ pub fn percent_of_planche(torque_nm: f64, planche_torque_nm: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::center_of_mass::center_of_mass;
+    use crate::posture::{segment_angles_from_joints, Posture};
     use crate::segments::{dempster, Subject};
 
     fn model() -> BodyModel {

@@ -1,22 +1,34 @@
 //! Segment and whole-body centres of mass (the paper's equations 1-3; docs/MODEL.md §5).
 
 use crate::posture::Posture;
-use crate::segments::BodyModel;
+use crate::segments::{BodyModel, Link};
 use crate::vec2::Vec2;
 
-/// Centre of mass of link `i` in a posture: `c_i = P_i + (r_i / l_i)(D_i - P_i)`, on the line
-/// between its joint centres at the table's fraction of the digitized length.
+/// Centre of mass of a link between its joint centres `p` (chain-proximal) and `d`:
+/// `c = p + (r / l)(d - p)`, at the table's fraction of the digitized length.
+pub fn link_center(link: &Link, p: Vec2, d: Vec2) -> Vec2 {
+    p + (d - p) * link.com_fraction()
+}
+
+/// Centre of mass of link `i` in a posture: `c_i = P_i + (r_i / l_i)(D_i - P_i)`.
 pub fn link_center_of_mass(model: &BodyModel, posture: &Posture, i: usize) -> Vec2 {
     let (p, d) = posture.link_ends(i);
-    p + (d - p) * model.links[i].com_fraction()
+    link_center(&model.links[i], p, d)
 }
 
 /// Whole-body centre of mass relative to the wrist: `r_wcm = (sum m_i c_i) / M - wrist`.
 pub fn center_of_mass(model: &BodyModel, posture: &Posture) -> Vec2 {
-    let weighted = (0..3).fold(Vec2::ZERO, |acc, i| {
-        acc + link_center_of_mass(model, posture, i) * model.links[i].mass_kg
+    chain_center_of_mass(&model.links, &posture.joints())
+}
+
+/// The centre of mass of a chain of any number of links (docs/CHAIN.md) relative to its pin
+/// `joints[0]`: `(sum m_i c_i) / M - joints[0]`, link i between `joints[i]` and `joints[i + 1]`.
+pub fn chain_center_of_mass(links: &[Link], joints: &[Vec2]) -> Vec2 {
+    debug_assert_eq!(joints.len(), links.len() + 1);
+    let weighted = links.iter().enumerate().fold(Vec2::ZERO, |acc, (i, link)| {
+        acc + link_center(link, joints[i], joints[i + 1]) * link.mass_kg
     });
-    weighted / model.total_mass_kg() - posture.wrist
+    weighted / links.iter().map(|l| l.mass_kg).sum::<f64>() - joints[0]
 }
 
 /// Table 1's "CM position": the angle of the wrist-to-CM vector, counterclockwise from the

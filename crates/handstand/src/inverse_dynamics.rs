@@ -1,4 +1,5 @@
-//! Newton-Euler inverse dynamics of the three-link chain (the paper's Appendix; docs/MODEL.md §4).
+//! Newton-Euler inverse dynamics of the three-link chain (the paper's Appendix; docs/MODEL.md §4),
+//! and of a chain of any number of links (docs/CHAIN.md) by the same recursion.
 //!
 //! For link i with proximal joint P_i, distal joint D_i, CM c_i accelerating at a_i, and
 //! F_i, T_i the force and torque exerted on it at P_i by the body proximal to it (the bar for
@@ -11,9 +12,10 @@
 //!
 //! with `g = (0, -9.81) m/s²` and `r x F = r_x F_y - r_y F_x`; counterclockwise positive.
 
+use crate::chain::{Chain, ChainPosture};
 use crate::kinematics::LinkMotion;
 use crate::posture::Posture;
-use crate::segments::BodyModel;
+use crate::segments::{BodyModel, Link};
 use crate::vec2::{Vec2, GRAVITY};
 
 /// The resultant force (N) and torque (N m) at one joint, on the distal link by the proximal
@@ -36,10 +38,26 @@ pub fn inverse_dynamics(
     motion: &[LinkMotion; 3],
 ) -> JointLoads {
     let mut loads = [JointLoad::default(); 3];
+    newton_euler(&model.links, &posture.joints(), motion, &mut loads);
+    loads
+}
+
+/// The same recursion on a chain of any number of links (docs/CHAIN.md): link i between
+/// `joints[i]` and `joints[i + 1]`, and `loads[i]` the load at its proximal joint. The
+/// three-link model is the case N = 3.
+#[inline]
+pub fn newton_euler(
+    links: &[Link],
+    joints: &[Vec2],
+    motion: &[LinkMotion],
+    loads: &mut [JointLoad],
+) {
+    let n = links.len();
+    debug_assert!(joints.len() == n + 1 && motion.len() == n && loads.len() == n);
     let mut distal = JointLoad::default();
-    for i in (0..3).rev() {
-        let (link, m) = (&model.links[i], &motion[i]);
-        let (p, d) = posture.link_ends(i);
+    for i in (0..n).rev() {
+        let (link, m) = (&links[i], &motion[i]);
+        let (p, d) = (joints[i], joints[i + 1]);
         let force_n = (m.com_accel - GRAVITY) * link.mass_kg + distal.force_n;
         let torque_nm = link.inertia_kgm2 * m.alpha_rad_s2
             + distal.torque_nm
@@ -48,6 +66,17 @@ pub fn inverse_dynamics(
         distal = JointLoad { force_n, torque_nm };
         loads[i] = distal;
     }
+}
+
+/// [`newton_euler`] for a [`Chain`] in a [`ChainPosture`]: one load per link, at its proximal
+/// joint.
+pub fn chain_inverse_dynamics(
+    chain: &Chain,
+    posture: &ChainPosture,
+    motion: &[LinkMotion],
+) -> Vec<JointLoad> {
+    let mut loads = vec![JointLoad::default(); chain.link_count()];
+    newton_euler(chain.links(), &posture.joints, motion, &mut loads);
     loads
 }
 

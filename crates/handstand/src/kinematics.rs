@@ -1,10 +1,11 @@
 //! Kinematics from joint coordinates: segment angles (unwrapped), angular velocities and
 //! accelerations, segment CM positions and accelerations (Winter 2009, ch. 2-3).
 
-use crate::center_of_mass::link_center_of_mass;
+use crate::center_of_mass::link_center;
+use crate::chain::{Chain, ChainPosture};
 use crate::differentiation::{first_derivative, second_derivative};
 use crate::posture::{unwrap, Posture};
-use crate::segments::BodyModel;
+use crate::segments::{BodyModel, Link};
 use crate::vec2::Vec2;
 
 /// What inverse dynamics needs to know of one link's motion at one instant.
@@ -46,27 +47,90 @@ impl Kinematics {
 /// fraction of each digitized link, accelerations by second differences of their positions.
 pub fn kinematics(time_s: &[f64], postures: &[Posture], model: &BodyModel) -> Kinematics {
     let mut k = Kinematics::default();
-    let angles: Vec<[f64; 3]> = postures.iter().map(Posture::segment_angles).collect();
     for i in 0..3 {
-        let mut theta: Vec<f64> = angles.iter().map(|a| a[i]).collect();
-        unwrap(&mut theta);
-        k.omega_rad_s[i] = first_derivative(time_s, &theta);
-        k.alpha_rad_s2[i] = second_derivative(time_s, &theta);
-        k.theta_rad[i] = theta;
-        let com: Vec<Vec2> = postures
-            .iter()
-            .map(|p| link_center_of_mass(model, p, i))
-            .collect();
-        let ax = second_derivative(time_s, &com.iter().map(|c| c.x).collect::<Vec<_>>());
-        let ay = second_derivative(time_s, &com.iter().map(|c| c.y).collect::<Vec<_>>());
-        k.com_accel[i] = ax
+        let s = link_series(
+            time_s,
+            &model.links[i],
+            postures.iter().map(|p| p.link_ends(i)),
+        );
+        (k.theta_rad[i], k.omega_rad_s[i], k.alpha_rad_s2[i]) = (s.theta, s.omega, s.alpha);
+        (k.com[i], k.com_accel[i]) = (s.com, s.com_accel);
+    }
+    k
+}
+
+/// [`Kinematics`] of a chain of any number of links (docs/CHAIN.md): one entry per link in
+/// each field, then one per frame.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ChainKinematics {
+    pub theta_rad: Vec<Vec<f64>>,
+    pub omega_rad_s: Vec<Vec<f64>>,
+    pub alpha_rad_s2: Vec<Vec<f64>>,
+    pub com: Vec<Vec<Vec2>>,
+    pub com_accel: Vec<Vec<Vec2>>,
+}
+
+impl ChainKinematics {
+    /// The motion of every link at frame `k`.
+    pub fn link_motion(&self, k: usize) -> Vec<LinkMotion> {
+        (0..self.theta_rad.len())
+            .map(|i| LinkMotion {
+                com: self.com[i][k],
+                com_accel: self.com_accel[i][k],
+                alpha_rad_s2: self.alpha_rad_s2[i][k],
+            })
+            .collect()
+    }
+}
+
+/// [`kinematics`] for a chain of any number of links.
+pub fn chain_kinematics(
+    time_s: &[f64],
+    postures: &[ChainPosture],
+    chain: &Chain,
+) -> ChainKinematics {
+    let mut k = ChainKinematics::default();
+    for (i, link) in chain.links().iter().enumerate() {
+        let s = link_series(time_s, link, postures.iter().map(|p| p.link_ends(i)));
+        k.theta_rad.push(s.theta);
+        k.omega_rad_s.push(s.omega);
+        k.alpha_rad_s2.push(s.alpha);
+        k.com.push(s.com);
+        k.com_accel.push(s.com_accel);
+    }
+    k
+}
+
+/// One link's differentiated series.
+struct LinkSeries {
+    theta: Vec<f64>,
+    omega: Vec<f64>,
+    alpha: Vec<f64>,
+    com: Vec<Vec2>,
+    com_accel: Vec<Vec2>,
+}
+
+fn link_series(
+    time_s: &[f64],
+    link: &Link,
+    ends: impl Iterator<Item = (Vec2, Vec2)> + Clone,
+) -> LinkSeries {
+    let mut theta: Vec<f64> = ends.clone().map(|(p, d)| (d - p).angle()).collect();
+    unwrap(&mut theta);
+    let com: Vec<Vec2> = ends.map(|(p, d)| link_center(link, p, d)).collect();
+    let ax = second_derivative(time_s, &com.iter().map(|c| c.x).collect::<Vec<_>>());
+    let ay = second_derivative(time_s, &com.iter().map(|c| c.y).collect::<Vec<_>>());
+    LinkSeries {
+        omega: first_derivative(time_s, &theta),
+        alpha: second_derivative(time_s, &theta),
+        theta,
+        com,
+        com_accel: ax
             .into_iter()
             .zip(ay)
             .map(|(x, y)| Vec2::new(x, y))
-            .collect();
-        k.com[i] = com;
+            .collect(),
     }
-    k
 }
 
 /// Exact motion of a chain pinned at a fixed wrist, from its segment angles, angular
@@ -104,21 +168,64 @@ impl ChainPose {
 
     /// The links' motion for segment angular velocities and accelerations (`chain_motion`).
     pub fn motion(&self, model: &BodyModel, omega: [f64; 3], alpha: [f64; 3]) -> [LinkMotion; 3] {
-        let accel_along = |j: usize, d: f64| {
-            let r = self.unit[j] * d;
-            Vec2::new(-r.y, r.x) * alpha[j] - r * omega[j].powi(2)
+        let mut motion = [LinkMotion::default(); 3];
+        motion_along(
+            &model.links,
+            &self.unit,
+            &self.posture.joints(),
+            &omega,
+            &alpha,
+            &mut motion,
+        );
+        motion
+    }
+}
+
+/// [`chain_motion`] for a chain of any number of links (docs/CHAIN.md): the posture with the
+/// pin at `hand`, and each link's motion.
+pub fn exact_chain_motion(
+    chain: &Chain,
+    hand: Vec2,
+    theta: &[f64],
+    omega: &[f64],
+    alpha: &[f64],
+) -> (ChainPosture, Vec<LinkMotion>) {
+    let posture = chain.posture(hand, theta);
+    let unit: Vec<Vec2> = theta.iter().map(|&t| Vec2::from_angle(t)).collect();
+    let mut motion = vec![LinkMotion::default(); chain.link_count()];
+    motion_along(
+        chain.links(),
+        &unit,
+        &posture.joints,
+        omega,
+        alpha,
+        &mut motion,
+    );
+    (posture, motion)
+}
+
+/// Each CM's acceleration is the sum over the links before it of
+/// `alpha_j k x r_j - omega_j² r_j`, `r_j` along link j's unit vector.
+fn motion_along(
+    links: &[Link],
+    unit: &[Vec2],
+    joints: &[Vec2],
+    omega: &[f64],
+    alpha: &[f64],
+    motion: &mut [LinkMotion],
+) {
+    let accel_along = |j: usize, d: f64| {
+        let r = unit[j] * d;
+        Vec2::new(-r.y, r.x) * alpha[j] - r * omega[j].powi(2)
+    };
+    let mut joint_accel = Vec2::ZERO;
+    for (i, (link, m)) in links.iter().zip(motion.iter_mut()).enumerate() {
+        *m = LinkMotion {
+            com: link_center(link, joints[i], joints[i + 1]),
+            com_accel: joint_accel + accel_along(i, link.com_m),
+            alpha_rad_s2: alpha[i],
         };
-        let mut joint_accel = Vec2::ZERO;
-        [0, 1, 2].map(|i| {
-            let l = &model.links[i];
-            let m = LinkMotion {
-                com: link_center_of_mass(model, &self.posture, i),
-                com_accel: joint_accel + accel_along(i, l.com_m),
-                alpha_rad_s2: alpha[i],
-            };
-            joint_accel += accel_along(i, l.length_m);
-            m
-        })
+        joint_accel += accel_along(i, link.length_m);
     }
 }
 

@@ -4,6 +4,8 @@
 //! rigid links (arms, trunk with head and neck, legs) pinned at the wrist, with conventions
 //! as fixed in the project's docs/MODEL.md. The crate does no I/O: build a [`segments::Subject`],
 //! give it a [`analysis::Trial`] of postures over time, and read the [`analysis::Analysis`].
+//! The mechanics also hold for a chain of any number of links ([`chain`], docs/CHAIN.md): the
+//! three-link functions are that chain's with N = 3.
 //!
 //! ```
 //! use handstand::{analysis::*, posture::Posture, segments::*, vec2::Vec2};
@@ -23,6 +25,7 @@ pub mod analysis;
 pub mod apparatus;
 pub mod balance;
 pub mod center_of_mass;
+pub mod chain;
 pub mod clock;
 pub mod differentiation;
 pub mod example_design;

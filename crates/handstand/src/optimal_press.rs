@@ -263,6 +263,62 @@ impl PressProblem {
     }
 }
 
+/// The optimal press "like this film" (docs/MODEL.md §8, "The press like a film"): one set of
+/// rules for `optimize --like`, `strength` and the study, so that they ask one question.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FilmPress {
+    /// The press of least effort, with GHJF where the optimization chooses; callers change
+    /// the objective, the share or a limit where their question differs.
+    pub problem: PressProblem,
+    /// The film's frames where the press starts and ends: IP and FP, or the first and the
+    /// last frame where those were not found.
+    pub start: usize,
+    pub end: usize,
+    /// What was assumed for a film without IP or FP, in words.
+    pub notes: Vec<String>,
+}
+
+impl PressProblem {
+    /// The press like `film`:
+    /// - the film's body (its model, with the lengths measured from it);
+    /// - from the film's posture at IP (its first frame if IP was not found) at rest,
+    /// - to the handstand, in the film's time from there to FP (its last frame if FP was not
+    ///   found),
+    /// - with no deeper pike than the film's deepest in that range (the hip angle at GHJF,
+    ///   when GHJF was found there as the smallest hip angle);
+    /// - the GHJF share free, the objective effort.
+    pub fn like_film(film: &Analysis) -> FilmPress {
+        let (start, end) = film.movement_range();
+        let mut notes = Vec::new();
+        if film.phases.ip.is_none() {
+            notes.push("IP not found: the press starts from the film's first frame".to_string());
+        }
+        if film.phases.fp.is_none() {
+            notes.push(
+                "FP not found: the press lasts as long as the film from its start to its end"
+                    .to_string(),
+            );
+        }
+        let first = &film.frames[start];
+        let deepest_pike_rad = film.frames[start..=end]
+            .iter()
+            .map(|f| f.hip_angle_rad)
+            .fold(f64::INFINITY, f64::min);
+        FilmPress {
+            problem: PressProblem::new(
+                film.model,
+                film.frames[end].time_s - first.time_s,
+                (first.shoulder_angle_rad, first.hip_angle_rad),
+                deepest_pike_rad,
+                GhjfShare::Free,
+            ),
+            start,
+            end,
+            notes,
+        }
+    }
+}
+
 /// Why no optimal press was found.
 #[derive(Clone, Debug, PartialEq)]
 pub enum OptimizeError {

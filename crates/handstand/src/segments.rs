@@ -12,6 +12,9 @@
 
 use std::fmt;
 
+mod partition;
+pub use partition::{chain_table, ChainTable, PartitionError, CHAIN_JOINTS};
+
 /// The three links, in chain order from the bar.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum LinkId {
@@ -237,57 +240,9 @@ fn seg(mass_pct: f64, com_pct: f64, transverse_gyration_pct: f64, length_mm: f64
 /// gyration is the transverse column, about the medio-lateral axis, the axis of rotation of a
 /// sagittal-plane model.
 fn de_leva_links(s: &DeLevaSex) -> [LinkFractions; 3] {
-    let both = |x: &DeLevaSegment, com_from_link_start_m: f64| PlacedSegment {
-        mass_fraction: 2.0 * x.mass_fraction(),
-        com_from_link_start_m,
-        gyration_m: x.gyration_m(),
-    };
-    // De Leva's CM fractions are from the proximal (shoulder, elbow) ends; the arm link runs
-    // from the wrist.
-    let forearm = s.forearm.length_m();
-    let arms = compose_link(
-        &[
-            both(&s.hand, 0.0),
-            both(&s.forearm, forearm - s.forearm.com_from_origin_m()),
-            both(
-                &s.upper_arm,
-                forearm + s.upper_arm.length_m() - s.upper_arm.com_from_origin_m(),
-            ),
-        ],
-        forearm + s.upper_arm.length_m(),
-    );
-    let trunk = compose_link(
-        &[
-            PlacedSegment {
-                mass_fraction: s.head.mass_fraction(),
-                com_from_link_start_m: -(s.head.length_m() - s.head.com_from_origin_m()),
-                gyration_m: s.head.gyration_m(),
-            },
-            PlacedSegment {
-                mass_fraction: s.trunk.mass_fraction(),
-                com_from_link_start_m: s.trunk.com_from_origin_m(),
-                gyration_m: s.trunk.gyration_m(),
-            },
-        ],
-        s.trunk.length_m(),
-    );
-    let thigh = s.thigh.length_m();
-    let leg_length = thigh + s.shank.length_m();
-    let legs = compose_link(
-        &[
-            both(&s.thigh, s.thigh.com_from_origin_m()),
-            both(&s.shank, thigh + s.shank.com_from_origin_m()),
-            both(&s.foot, leg_length),
-        ],
-        leg_length,
-    );
-    // de Leva's percentages sum to 100 % over the whole body up to his rounding; renormalize the
-    // three links so that a subject's link masses add up to the body mass exactly.
-    let total = arms.mass + trunk.mass + legs.mass;
-    [arms, trunk, legs].map(|l| LinkFractions {
-        mass: l.mass / total,
-        ..l
-    })
+    let spans = [(0, 2), (2, 3), (3, 5)];
+    let links = partition::de_leva_partition(s, &spans);
+    [links[0], links[1], links[2]]
 }
 
 const DE_LEVA_SOURCE_PREFIX: &str = "de Leva (1996), Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters, J. Biomech. 29(9):1223-1230, Table 4 (trunk CERV-MIDH with the cervicale at the shoulder, head VERT-CERV, shank KJC-AJC, transverse radii), lumped into three links as docs/SEGMENTS.md describes";

@@ -3,7 +3,7 @@
 
 use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions, Trial};
 use crate::optimal_press::{
-    optimize, GhjfShare, Objective, OptimalPress, OptimizeError, PressProblem,
+    optimize, FilmPress, GhjfShare, Objective, OptimalPress, OptimizeError, PressProblem,
 };
 use crate::paper::PaperTiming;
 use crate::phases::Phases;
@@ -141,8 +141,8 @@ pub struct FlexibilityPoint {
 }
 
 /// The paper's open questions for one press (its Discussion): the press of least effort
-/// from the film's IP to the handstand in the film's time (IP to FP), no deeper pike than the
-/// film's, GHJF when the optimization chooses; and that press again as the hip flexibility
+/// like the film (`PressProblem::like_film`: from the film's IP to the handstand in the film's
+/// time, IP to FP, no deeper pike than the film's, GHJF when the optimization chooses); and that press again as the hip flexibility
 /// limit goes from 15° to 45° (GHJF share kept at the optimum's): at each limit the press of
 /// least peak shoulder torque (`Objective::PeakShoulder`, the paper's question being about
 /// the peak), with that peak and its effort, solved from 45° down, each from the last.
@@ -180,22 +180,15 @@ impl std::error::Error for OptimalError {}
 
 /// Answers the open questions for `film` (see `OptimalAnswers`).
 pub fn optimal_answers(film: &Analysis, subject: &Subject) -> Result<OptimalAnswers, OptimalError> {
-    let p = film
-        .press_phases()
+    film.press_phases()
         .ok_or_else(|| OptimalError::NotAPress(film.phases.not_found.clone()))?;
-    let (ip, ghjf) = (&film.frames[p.ip], &film.frames[p.ghjf]);
-    let time_s = film.frames[p.fp].time_s - ip.time_s;
-    let problem = |hip_min_rad: f64, share| {
-        PressProblem::new(
-            film.model,
-            time_s,
-            (ip.shoulder_angle_rad, ip.hip_angle_rad),
-            hip_min_rad,
-            share,
-        )
+    let like = PressProblem::like_film(film).problem;
+    let problem = |hip_min_rad: f64, share| PressProblem {
+        hip_min_rad,
+        ghjf_share: share,
+        ..like.clone()
     };
-    let best =
-        optimize(&problem(ghjf.hip_angle_rad, GhjfShare::Free)).map_err(OptimalError::Optimize)?;
+    let best = optimize(&like).map_err(OptimalError::Optimize)?;
     let optimal = best
         .analyze(subject, OPTIMAL_RATE_HZ)
         .map_err(OptimalError::Optimize)?;
@@ -206,7 +199,7 @@ pub fn optimal_answers(film: &Analysis, subject: &Subject) -> Result<OptimalAnsw
     for &h in FLEXIBILITY_LIMITS_DEG
         .iter()
         .rev()
-        .filter(|&&h| h.to_radians() < ip.hip_angle_rad)
+        .filter(|&&h| h.to_radians() < like.ip_hip_rad)
     {
         let mut least_peak = problem(h.to_radians(), GhjfShare::Fixed(best.ghjf_share));
         least_peak.objective = Objective::PeakShoulder;
@@ -286,10 +279,10 @@ impl StrengthAnswers {
     }
 }
 
-/// Answers the third question for `film` (see `StrengthAnswers`). The best press starts in
-/// the film's posture at its start (IP, or its first frame when IP was not found) and lasts
-/// as long as the film's movement (to FP, or to its end), with no deeper pike than the film's
-/// deepest; `limits` may change these. `handstand strength` and the study ask this one
+/// Answers the third question for `film` (see `StrengthAnswers`). The best press is the press
+/// like the film (`PressProblem::like_film`: from its start, IP or its first frame, for as
+/// long as its movement, no deeper pike than its deepest) of least largest utilisation;
+/// `limits` may change the time, the limit and the share. `handstand strength` and the study ask this one
 /// question, so that both give one answer.
 pub fn strength_answers(
     film: &Analysis,
@@ -298,34 +291,21 @@ pub fn strength_answers(
     limits: &StrengthLimits,
     rate_hz: f64,
 ) -> Result<StrengthAnswers, OptimizeError> {
-    let (first, last) = film.movement_range();
-    let mut notes = Vec::new();
-    if film.phases.ip.is_none() {
-        notes.push(
-            "IP not found: the film is checked, and the best press starts, from its first frame"
-                .to_string(),
-        );
+    let FilmPress {
+        problem: like,
+        start: first,
+        mut notes,
+        ..
+    } = PressProblem::like_film(film);
+    if !notes.is_empty() {
+        notes.push("the film is checked over the same frames as the press".to_string());
     }
-    if film.phases.fp.is_none() {
-        notes.push(
-            "FP not found: the film is checked to its end, and the best press lasts as long"
-                .to_string(),
-        );
-    }
-    let start = &film.frames[first];
-    let deepest_pike = film.frames[first..=last]
-        .iter()
-        .map(|f| f.hip_angle_rad)
-        .fold(f64::INFINITY, f64::min);
-    let mut problem = PressProblem::new(
-        film.model,
-        limits
-            .time_s
-            .unwrap_or(film.frames[last].time_s - start.time_s),
-        (start.shoulder_angle_rad, start.hip_angle_rad),
-        limits.hip_min_rad.unwrap_or(deepest_pike),
-        limits.ghjf_share,
-    );
+    let mut problem = PressProblem {
+        time_s: limits.time_s.unwrap_or(like.time_s),
+        hip_min_rad: limits.hip_min_rad.unwrap_or(like.hip_min_rad),
+        ghjf_share: limits.ghjf_share,
+        ..like
+    };
     problem.objective = Objective::Utilisation(Box::new(capacities.clone()));
     let press = optimize(&problem)?;
     let best = press.analyze(subject, rate_hz)?;
@@ -335,7 +315,7 @@ pub fn strength_answers(
         coordination_scales: (best_check.max_utilisation, film_check.max_utilisation),
         film: film_check,
         film_start: first,
-        film_start_s: start.time_s,
+        film_start_s: film.frames[first].time_s,
         problem,
         press,
         best,
@@ -550,6 +530,49 @@ mod tests {
     }
 
     #[test]
+    fn the_press_like_a_whole_film_runs_from_ip_to_fp_and_pikes_to_ghjf() {
+        let (subject, trial) = smooth_press();
+        let opts = AnalysisOptions {
+            cutoff: crate::analysis::CutoffChoice::None,
+            ..Default::default()
+        };
+        let film = analyze(&trial, &subject, &opts).unwrap();
+        let p = film.press_phases().unwrap();
+        let like = PressProblem::like_film(&film);
+        assert_eq!((like.start, like.end), (p.ip, p.fp));
+        assert!(like.notes.is_empty());
+        let (ip, ghjf) = (&film.frames[p.ip], &film.frames[p.ghjf]);
+        let pb = &like.problem;
+        assert_eq!(pb.time_s, film.frames[p.fp].time_s - ip.time_s);
+        assert_eq!(
+            (pb.ip_shoulder_rad, pb.ip_hip_rad),
+            (ip.shoulder_angle_rad, ip.hip_angle_rad)
+        );
+        // The deepest pike between IP and FP is the hip angle at the detected GHJF.
+        assert_eq!(pb.hip_min_rad, ghjf.hip_angle_rad);
+        assert!((pb.hip_min_rad - 35f64.to_radians()).abs() < 0.02);
+        assert_eq!(
+            (pb.ghjf_share, &pb.objective),
+            (GhjfShare::Free, &Objective::Effort)
+        );
+        assert_eq!(pb.model, film.model);
+        // Without IP the press starts at the first frame, and says so.
+        let mut cut = trial.clone();
+        let from = trial.time_s.partition_point(|&t| t < 1.5);
+        cut.time_s.drain(..from);
+        cut.postures.drain(..from);
+        let late = analyze(&cut, &subject, &opts).unwrap();
+        assert!(late.phases.ip.is_none());
+        let like = PressProblem::like_film(&late);
+        assert_eq!(like.start, 0);
+        assert_eq!(
+            like.notes,
+            ["IP not found: the press starts from the film's first frame"]
+        );
+        assert_eq!(like.problem.ip_hip_rad, late.frames[0].hip_angle_rad);
+    }
+
+    #[test]
     fn the_strength_question_of_a_film_cut_before_fp_lasts_to_its_end() {
         // A press cut at 4.5 s (FP at 6.5 s, after 0.5 s still in IP): the best press starts
         // at the film's IP, lasts to the film's end, pikes no deeper than the film, and the
@@ -590,7 +613,10 @@ mod tests {
         assert_eq!(ans.problem.hip_min_rad, deepest);
         assert_eq!(
             ans.notes,
-            ["FP not found: the film is checked to its end, and the best press lasts as long"]
+            [
+                "FP not found: the press lasts as long as the film from its start to its end",
+                "the film is checked over the same frames as the press"
+            ]
         );
         // The best press runs on the answer's clock: from 0 at the film's IP to its end.
         let best_end = ans.best.frames.last().unwrap().time_s;
