@@ -10,12 +10,6 @@ pub fn link_center(link: &Link, p: Vec2, d: Vec2) -> Vec2 {
     p + (d - p) * link.com_fraction()
 }
 
-/// Centre of mass of link `i` in a posture: `c_i = P_i + (r_i / l_i)(D_i - P_i)`.
-pub fn link_center_of_mass(model: &BodyModel, posture: &Posture, i: usize) -> Vec2 {
-    let (p, d) = posture.link_ends(i);
-    link_center(&model.links[i], p, d)
-}
-
 /// Whole-body centre of mass relative to the wrist: `r_wcm = (sum m_i c_i) / M - wrist`.
 pub fn center_of_mass(model: &BodyModel, posture: &Posture) -> Vec2 {
     chain_center_of_mass(&model.links, &posture.joints())

@@ -147,10 +147,6 @@ pub struct ChainPosture {
 }
 
 impl ChainPosture {
-    pub fn hand(&self) -> Vec2 {
-        self.joints[0]
-    }
-
     pub fn link_count(&self) -> usize {
         self.joints.len() - 1
     }
@@ -283,6 +279,7 @@ mod tests {
         for (a, b) in q.iter().zip(posture.joint_angles()) {
             assert!((a - b).abs() < 1e-12);
         }
+        assert_eq!(posture.link_lengths().len(), 4);
         for (l, got) in chain.links().iter().zip(posture.link_lengths()) {
             assert!((l.length_m - got).abs() < 1e-12);
         }

@@ -224,3 +224,38 @@ fn differentiated_chain_kinematics_match_the_exact_motion() {
         }
     }
 }
+
+#[test]
+fn a_chain_folded_onto_its_pin_has_no_balance_angle() {
+    // Two links, the second folded back (q = 0) so that the CM lies 1e-12 m from the pin,
+    // within 1e-12 of the chain's length: no direction of the chain is singled out.
+    let link = |length_m: f64, com_m: f64| Link {
+        mass_kg: 1.0,
+        length_m,
+        com_m,
+        inertia_kgm2: 0.01,
+    };
+    let names = ["hand", "elbow", "tip"].map(String::from).to_vec();
+    let folded = |shift_m: f64| {
+        Chain::new(
+            vec![link(0.5, 0.25), link(1.0, 0.75 + shift_m)],
+            names.clone(),
+        )
+        .unwrap()
+    };
+    let chain = folded(2e-12);
+    let cm = chain_center_of_mass(chain.links(), &chain.posture(Vec2::ZERO, &[0.0, PI]).joints);
+    assert!((cm.norm() - 1e-12).abs() < 1e-13, "{cm:?}");
+    assert_eq!(
+        chain_wrist_angle_for_cm_offset(chain.links(), &[0.0], 0.0),
+        None
+    );
+    // 1 mm from the pin it has one: the CM straight above it.
+    let chain = folded(2e-3);
+    let theta1 = chain_wrist_angle_for_cm_offset(chain.links(), &[0.0], 0.0).unwrap();
+    let cm = chain_center_of_mass(
+        chain.links(),
+        &chain.posture(Vec2::ZERO, &[theta1, theta1 + PI]).joints,
+    );
+    assert!(cm.x.abs() < 1e-15 && (cm.y - 1e-3).abs() < 1e-12, "{cm:?}");
+}

@@ -278,51 +278,62 @@ mod tests {
     }
 
     #[test]
-    fn every_partition_keeps_the_body_and_the_arm() {
+    fn every_partition_keeps_the_body_the_arms_and_the_legs() {
         // Splitting a link keeps its mass, its CM and (parallel axes) its moment of inertia
         // about the CM: for de Leva to rounding, since both are lumped from the same rows. For
-        // Dempster the masses add up, but Winter's forearm-and-hand and upper-arm rows put the
-        // arm's CM 0.49 of its length from the wrist where his total-arm row says 0.47
-        // (docs/SEGMENTS.md): 0.03 of the length bounds that difference of the published rows.
+        // Dempster the masses add up, but Winter's part rows put the arm's CM 0.49 of its
+        // length from the wrist where his total-arm row says 0.47, and the leg's 0.436 where
+        // the total leg says 0.447 (docs/SEGMENTS.md): 0.03 of the length bounds those
+        // differences of the published rows.
+        /// Two links lumped into one of their total length: [mass, CM, radius] fractions.
+        fn lumped(a: LinkFractions, b: LinkFractions, lengths: [f64; 2]) -> [f64; 3] {
+            let l = lengths[0] + lengths[1];
+            let m = a.mass + b.mass;
+            let (ca, cb) = (a.com * lengths[0], lengths[0] + b.com * lengths[1]);
+            let c = (a.mass * ca + b.mass * cb) / m;
+            let i = a.mass * ((a.gyration * lengths[0]).powi(2) + (ca - c).powi(2))
+                + b.mass * ((b.gyration * lengths[1]).powi(2) + (cb - c).powi(2));
+            [m, c / l, (i / m).sqrt() / l]
+        }
         for table in TABLE_NAMES {
-            let three = chain_table(table, &THREE).unwrap();
-            let arms_of = |t: &ChainTable, lengths: [f64; 2]| -> [f64; 3] {
-                let [fore, upper] = [t.links[0], t.links[1]];
-                let l = lengths[0] + lengths[1];
-                let m = fore.mass + upper.mass;
-                let (c_fore, c_upper) =
-                    (fore.com * lengths[0], lengths[0] + upper.com * lengths[1]);
-                let c = (fore.mass * c_fore + upper.mass * c_upper) / m;
-                let i = fore.mass * ((fore.gyration * lengths[0]).powi(2) + (c_fore - c).powi(2))
-                    + upper.mass * ((upper.gyration * lengths[1]).powi(2) + (c_upper - c).powi(2));
-                [m, c / l, (i / m).sqrt() / l]
+            let three = chain_table(table, &THREE).unwrap().links;
+            // Forearm, upper arm, thigh and shank in the proportions the table lays out.
+            let [arms, legs] = match table {
+                "dempster" => [[0.25, 0.30], [0.42, 0.43]],
+                "de_leva_male" => [[0.2689, 0.2817], [0.4222, 0.4403]],
+                _ => [[0.2643, 0.2751], [0.3685, 0.4386]],
+            };
+            let tol = if table == "dempster" { 3e-2 } else { 1e-12 };
+            let close = |got: [f64; 3], want: LinkFractions, what: &str| {
+                assert!((got[0] - want.mass).abs() < 1e-12, "{table} {what} mass");
+                assert!(
+                    (got[1] - want.com).abs() < tol,
+                    "{table} {what} CM {got:?} vs {want:?}"
+                );
+                assert!(
+                    (got[2] - want.gyration).abs() < tol,
+                    "{table} {what} radius {got:?} vs {want:?}"
+                );
             };
             for joints in [&BENT_ARM[..], &FIVE[..]] {
                 let t = chain_table(table, joints).unwrap();
                 assert_eq!(t.links.len(), joints.len() - 1);
                 let sum: f64 = t.links.iter().map(|l| l.mass).sum();
                 assert!((sum - 1.0).abs() < 1e-12, "{table} {joints:?}: {sum}");
-                // Forearm and upper arm lengths in the proportion the table lays them out in.
-                let lengths = match table {
-                    "dempster" => [0.25, 0.30],
-                    "de_leva_male" => [0.2689, 0.2817],
-                    _ => [0.2643, 0.2751],
+                close(lumped(t.links[0], t.links[1], arms), three[0], "arms");
+                let same = |a: LinkFractions, b: LinkFractions| {
+                    (a.mass - b.mass).abs() < 1e-12 && a.com == b.com && a.gyration == b.gyration
                 };
-                let [m, c, k] = arms_of(&t, lengths);
-                let arms = three.links[0];
-                let tol = if table == "dempster" { 3e-2 } else { 1e-12 };
-                assert!((m - arms.mass).abs() < 1e-12, "{table} mass");
                 assert!(
-                    (c - arms.com).abs() < tol,
-                    "{table} com {c} vs {}",
-                    arms.com
+                    same(t.links[2], three[1]),
+                    "{table}: the trunk is the same link"
                 );
-                assert!(
-                    (k - arms.gyration).abs() < tol,
-                    "{table} gyration {k} vs {}",
-                    arms.gyration
-                );
+                if joints.len() == 5 {
+                    assert!(same(t.links[3], three[2]), "{table}: so are the legs");
+                }
             }
+            let five = chain_table(table, &FIVE).unwrap().links;
+            close(lumped(five[3], five[4], legs), three[2], "legs");
         }
     }
 
