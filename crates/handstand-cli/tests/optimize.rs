@@ -488,3 +488,52 @@ fn a_press_in_half_a_second_is_solved_and_warned_about() {
         got.peak_shoulder_pct_planche
     );
 }
+
+#[test]
+fn a_film_cut_before_fp_gives_the_press_to_its_end_and_says_so() {
+    // subject1 cut at GHJF (tests/data/messy/half_press.csv): the press like it starts at its
+    // IP and lasts to its last frame, pikes no deeper than it, and the note says what was
+    // assumed, on stderr even with --quiet and in summary.json.
+    let messy = repo().join("tests/data/messy");
+    let out = scratch("optimize_like_half_press");
+    let o = handstand(&[
+        "optimize",
+        "--like",
+        s(&messy.join("half_press.csv")),
+        "--subject",
+        s(&messy.join("half_press.toml")),
+        "--ghjf-share",
+        "free",
+        "--out",
+        s(&out),
+        "-q",
+    ]);
+    let (_, stderr) = text(&o);
+    assert!(o.status.success(), "{stderr}");
+    let note = "FP not found: the press lasts as long as the film from its start to its end";
+    assert!(stderr.contains(&format!("warning: {note}")), "{stderr}");
+    let got = summary(&out.join("summary.json"));
+    assert!(got.warnings.iter().any(|w| w == note), "{:?}", got.warnings);
+    let film = summary(&{
+        let dir = scratch("optimize_like_half_press_film");
+        ok(&[
+            "analyze",
+            s(&messy.join("half_press.csv")),
+            "--subject",
+            s(&messy.join("half_press.toml")),
+            "--out",
+            s(&dir),
+            "-q",
+        ]);
+        dir.join("summary.json")
+    });
+    // IP at 0.5 s, the film's last frame at 2.6875 s.
+    let ip_s = film.phases.ip.map(|p| p.time_s).unwrap();
+    assert!(film.phases.fp.is_none());
+    let total = got.table2.total_time_s.unwrap();
+    assert!(
+        (total - (2.6875 - ip_s)).abs() < 0.02,
+        "{total} vs {}",
+        2.6875 - ip_s
+    );
+}
