@@ -226,20 +226,13 @@ pub const TRIAL_FILE_EXTENSIONS: [&str; 4] = ["csv", "trc", "c3d", "json"];
 
 /// Whether `dir` is one OpenPose trial, a folder of per-frame JSON files, rather than a folder
 /// of trials: a JSON file is named as OpenPose names its frames (`..._keypoints.json`), or
-/// the first (by name) is an object with a `people` list, as every OpenPose frame is. A MediaPipe JSON file (a list of frames, or an object with `frames`) is
-/// a whole trial, and a folder of those is a folder of trials.
+/// the first (by name) is an object with a `people` list, as every OpenPose frame is. A
+/// MediaPipe JSON file (a list of frames, or an object with `frames`) is a whole trial, and a
+/// folder of those is a folder of trials.
 pub fn is_openpose_folder(dir: &Path) -> bool {
-    let Ok(entries) = std::fs::read_dir(dir) else {
+    let Ok(json) = crate::formats::keypoints::json_files(dir) else {
         return false;
     };
-    let mut json: Vec<std::path::PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("json"))
-        })
-        .collect();
-    json.sort();
     let named_as_frames = json.iter().any(|p| {
         p.file_name().is_some_and(|n| {
             n.to_string_lossy()

@@ -161,8 +161,7 @@ fn the_three_link_chain_runs_the_same_code_as_the_model() {
 #[test]
 fn bending_the_elbows_moves_the_balance() {
     // A four-link body in a handstand: with the elbows bent (q_elbow < pi) the balance angle
-    // of the forearms changes, and the elbow carries a torque of the planche's sign when the
-    // body leans over the hands.
+    // of the forearms changes, the wrist carries no torque, and the bent elbow does.
     let chain = chain_table("dempster", &BENT_ARM)
         .unwrap()
         .chain(60.0, &[0.26, 0.30, 0.55, 0.88])

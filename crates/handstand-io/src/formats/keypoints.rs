@@ -313,6 +313,19 @@ fn timeline(dir: &Path, files: &[std::path::PathBuf]) -> Result<Timeline, InputE
     })
 }
 
+/// The `.json` files of a folder, by name.
+pub(crate) fn json_files(dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.extension()
+                .is_some_and(|x| x.eq_ignore_ascii_case("json"))
+        })
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
 /// Reads an OpenPose output folder: one `*.json` file per frame, placed in time at `fps` by
 /// the frame number in its name (`timeline`). Keypoints `0, 0, 0` or below `min_confidence`
 /// are missing. One person is followed by `tracking::track`: frames where that person is
@@ -324,15 +337,7 @@ pub fn read_openpose_dir(
     person: Person,
 ) -> Result<MarkerSet, InputError> {
     let err = |file: &Path, m: String| InputError::new(file, m);
-    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| err(dir, format!("cannot read the folder: {e}")))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            p.extension()
-                .is_some_and(|x| x.eq_ignore_ascii_case("json"))
-        })
-        .collect();
-    files.sort();
+    let files = json_files(dir).map_err(|e| err(dir, format!("cannot read the folder: {e}")))?;
     let timeline = timeline(dir, &files)?;
     let mut frames: Vec<Frame> = (0..timeline.len)
         .map(|k| Frame {
