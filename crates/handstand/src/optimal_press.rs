@@ -1084,17 +1084,21 @@ fn solve_smooth(
     for it in 1..=opts.max_iterations {
         let rows = shifted_rows(&tr.rows, &p);
         let mut full: Vec<f64> = h.iter().zip(&curv).map(|(a, b)| a + b).collect();
-        if qp::cholesky(&regularized(&full, n, 1e-10), n).is_none() {
-            curv.fill(0.0);
-            full.clone_from(&h);
-        }
         // An ill-conditioned model (the sharp minimax stages) can make the QP's working set
         // degenerate under rounding: then a larger regularization, a shorter, safer step.
-        // Start from one step below the regularization that last worked.
+        // Start from one step below the regularization that last worked. Where the learnt
+        // curvature makes the model not convex, it is forgotten (Gauss-Newton alone is).
         let first = reg.saturating_sub(1);
         let Some((sol, h_used)) = (first..QP_REGULARIZATION.len()).find_map(|k| {
-            let gmat = regularized(&full, n, QP_REGULARIZATION[k]);
-            let sol = qp::solve(&gmat, &g, &rows, vec![0.0; n], &working).ok()?;
+            let mut gmat = regularized(&full, n, QP_REGULARIZATION[k]);
+            let mut sol = qp::solve(&gmat, &g, &rows, vec![0.0; n], &working);
+            if sol == Err(qp::QpError::NotConvex) && curv.iter().any(|&c| c != 0.0) {
+                curv.fill(0.0);
+                full.clone_from(&h);
+                gmat = regularized(&full, n, QP_REGULARIZATION[k]);
+                sol = qp::solve(&gmat, &g, &rows, vec![0.0; n], &working);
+            }
+            let sol = sol.ok()?;
             reg = k;
             Some((sol, gmat))
         }) else {

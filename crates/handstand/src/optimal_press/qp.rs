@@ -51,7 +51,12 @@ pub fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
     let mut l = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..=i {
-            let s = a[i * n + j] - (0..j).map(|k| l[i * n + k] * l[j * n + k]).sum::<f64>();
+            let s = a[i * n + j]
+                - l[i * n..i * n + j]
+                    .iter()
+                    .zip(&l[j * n..j * n + j])
+                    .map(|(x, y)| x * y)
+                    .sum::<f64>();
             if i == j {
                 if !(s > 0.0) {
                     return None;
@@ -75,8 +80,45 @@ pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
     }
 }
 
-/// `G^-1` (row major) by its Cholesky factor, or `NotConvex`.
+/// `G^-1` (row major) by its Cholesky factor, or `NotConvex`: `L^-1` row by row (each row a
+/// sum of the rows above, so the loops run along rows), then `G^-1 = L^-T L^-1`, the sum
+/// of the outer products of `L^-1`'s rows. About `2n³/3` flops, a third of `n` solves.
 fn inverse(g: &[f64], n: usize) -> Result<Vec<f64>, QpError> {
+    let l = cholesky(g, n).ok_or(QpError::NotConvex)?;
+    let mut l_inv = vec![0.0; n * n];
+    for i in 0..n {
+        let (above, rest) = l_inv.split_at_mut(i * n);
+        let row = &mut rest[..n];
+        for k in 0..i {
+            let c = l[i * n + k];
+            for (r, v) in row[..=k].iter_mut().zip(&above[k * n..=k * n + k]) {
+                *r -= c * v;
+            }
+        }
+        let d = 1.0 / l[i * n + i];
+        row[..i].iter_mut().for_each(|r| *r *= d);
+        row[i] = d;
+    }
+    let mut ginv = vec![0.0; n * n];
+    for k in 0..n {
+        let rk = &l_inv[k * n..=k * n + k];
+        for (i, &a) in rk.iter().enumerate() {
+            for (gij, b) in ginv[i * n..=i * n + i].iter_mut().zip(rk) {
+                *gij += a * b;
+            }
+        }
+    }
+    for i in 0..n {
+        for j in 0..i {
+            ginv[j * n + i] = ginv[i * n + j];
+        }
+    }
+    Ok(ginv)
+}
+
+/// `G^-1` by `n` solves with the Cholesky factor: `solve_v1`'s, whose rounding the SYNTHETIC
+/// example presses depend on.
+fn inverse_v1(g: &[f64], n: usize) -> Result<Vec<f64>, QpError> {
     let l = cholesky(g, n).ok_or(QpError::NotConvex)?;
     let mut ginv = vec![0.0; n * n];
     for j in 0..n {
@@ -346,7 +388,7 @@ pub fn solve_v1(
     working: &[usize],
 ) -> Result<QpSolution, QpError> {
     let n = c.len();
-    let ginv = inverse(g, n)?;
+    let ginv = inverse_v1(g, n)?;
     let mut x = x0;
     let mut w: Vec<usize> = working
         .iter()
@@ -504,6 +546,35 @@ mod tests {
             coef: coef.to_vec(),
             bound,
         }
+    }
+
+    #[test]
+    fn both_inverses_invert() {
+        // A 7 x 7 symmetric positive definite matrix, M M^T + I from a fixed pseudo-random M:
+        // G G^-1 is the identity to rounding (its condition number is below 1e3), for the
+        // outer-product inverse and for the column-by-column one of solve_v1.
+        let n = 7;
+        let m: Vec<f64> = (0..n * n)
+            .map(|k| ((k * 37 % 11) as f64 - 5.0) / 3.0)
+            .collect();
+        let mut g = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                g[i * n + j] = (0..n).map(|k| m[i * n + k] * m[j * n + k]).sum::<f64>();
+            }
+            g[i * n + i] += 1.0;
+        }
+        for ginv in [inverse(&g, n).unwrap(), inverse_v1(&g, n).unwrap()] {
+            for i in 0..n {
+                for j in 0..n {
+                    let v: f64 = (0..n).map(|k| g[i * n + k] * ginv[k * n + j]).sum();
+                    let id = if i == j { 1.0 } else { 0.0 };
+                    assert!((v - id).abs() < 1e-12, "({i}, {j}): {v}");
+                }
+            }
+        }
+        let not_convex = [1.0, 2.0, 2.0, 1.0];
+        assert_eq!(inverse(&not_convex, 2), Err(QpError::NotConvex));
     }
 
     #[test]
