@@ -53,7 +53,9 @@
 //! to the full spans and solved there. The best is kept, the spread reported and the starts
 //! that reached another optimum named. A `Free` share is found by an outer one-dimensional
 //! search on the coarse transcription: a scan of shares with one start, then golden-section
-//! refinement around the best, then all starts at the share found.
+//! refinement around the best, each of its shares warm-started from the nearest share
+//! solved (its motion's time warped onto the new GHJF), then all starts at the best share
+//! found.
 
 pub(crate) mod qp;
 pub(crate) mod spline;
@@ -925,9 +927,9 @@ impl Transcribed {
     }
 }
 
-/// The minimum of a unimodal `f` on [lo, hi] by golden-section search, to a bracket of
-/// `width`: the better of the two last points.
-fn golden_section_min(f: impl Fn(f64) -> f64, lo: f64, hi: f64, width: f64) -> f64 {
+/// Golden-section search for the minimum of `f` on [lo, hi], to a bracket of `width`: `f`
+/// is evaluated where the search goes (the caller keeps what it found).
+fn golden_section_search(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, width: f64) {
     let r = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (lo, hi);
     let (mut x1, mut x2) = (b - r * (b - a), a + r * (b - a));
@@ -942,11 +944,6 @@ fn golden_section_min(f: impl Fn(f64) -> f64, lo: f64, hi: f64, width: f64) -> f
             x2 = a + r * (b - a);
             f2 = f(x2);
         }
-    }
-    if f1 <= f2 {
-        x1
-    } else {
-        x2
     }
 }
 
@@ -1752,22 +1749,45 @@ fn solve_share(
     })
 }
 
-/// The share of a `Free` GHJF: the best of a scan of `FREE_SHARE_SCAN` shares (one start
-/// each, on the continuation's coarse level), refined by golden-section search on the
-/// bracket around it to `FREE_SHARE_TOLERANCE`.
-fn free_share(pb: &PressProblem, planche: f64) -> Result<f64, OptimizeError> {
+/// The share of a `Free` GHJF: a scan of `FREE_SHARE_SCAN` shares on the continuation's
+/// coarse level, then golden-section search on the bracket around the best to
+/// `FREE_SHARE_TOLERANCE`; the share of least value among all those solved (the coarse
+/// optimum is not smooth in the share: the knots move with GHJF). The scan's shares are
+/// solved from one start each (cold, so that no basin is carried across the scan); the
+/// golden section's from the optimum of the nearest share solved so far, its time warped
+/// onto the new share (`warped_motion`), and from the start where that does not converge:
+/// shares that close have neighbouring optima, so a warm start needs a few iterations where
+/// a start needs tens, and lands in the basin of its neighbour. Returns the share and its
+/// coarse optimum.
+fn free_share(pb: &PressProblem, planche: f64) -> Result<(f64, f64), OptimizeError> {
     let mut coarse = pb.clone();
     coarse.transcription.spans = coarse_spans(pb.transcription.spans);
-    let value = |s: f64| {
-        solve_share(&coarse, planche, s, 1)
-            .map(|x| x.best.value)
-            .unwrap_or(f64::INFINITY)
+    let mut solved: Vec<(f64, Transcribed, Outcome)> = Vec::new();
+    let mut value = |s: f64, warm_start: bool| {
+        let nearest = solved
+            .iter()
+            .min_by(|a, b| (a.0 - s).abs().total_cmp(&(b.0 - s).abs()));
+        let warm = nearest.filter(|_| warm_start).and_then(|(from, tr, o)| {
+            let here = Transcribed::new(&coarse, s, coarse.transcription.spans).ok()?;
+            let motion = warped_motion(tr, &o.p, *from, s, pb.time_s);
+            let out = solve_from_motion(&coarse, &here, planche, motion)?;
+            out.converged.then_some((here, out))
+        });
+        let Some((tr, out)) = warm.or_else(|| {
+            let cold = solve_share(&coarse, planche, s, 1).ok()?;
+            Some((cold.tr, cold.best))
+        }) else {
+            return f64::INFINITY;
+        };
+        let v = out.value;
+        solved.push((s, tr, out));
+        v
     };
     let (lo, hi) = FREE_SHARE_RANGE;
     let grid: Vec<f64> = (0..FREE_SHARE_SCAN)
         .map(|k| lo + (hi - lo) * k as f64 / (FREE_SHARE_SCAN - 1) as f64)
         .collect();
-    let values: Vec<f64> = grid.iter().map(|&s| value(s)).collect();
+    let values: Vec<f64> = grid.iter().map(|&s| value(s, false)).collect();
     let k = (0..grid.len())
         .min_by(|&a, &b| values[a].total_cmp(&values[b]))
         .unwrap_or(0);
@@ -1775,7 +1795,34 @@ fn free_share(pb: &PressProblem, planche: f64) -> Result<f64, OptimizeError> {
         return Err(OptimizeError::NoStart);
     }
     let (a, b) = (grid[k.saturating_sub(1)], grid[(k + 1).min(grid.len() - 1)]);
-    Ok(golden_section_min(value, a, b, FREE_SHARE_TOLERANCE))
+    golden_section_search(|s| value(s, true), a, b, FREE_SHARE_TOLERANCE);
+    solved
+        .iter()
+        .min_by(|a, b| a.2.value.total_cmp(&b.2.value))
+        .map(|x| (x.0, x.2.value))
+        .ok_or(OptimizeError::NoStart)
+}
+
+/// The motion with unknowns `p` on `tr`, solved at GHJF share `from`, on the clock of share
+/// `to`: each phase (IP to GHJF, GHJF to the handstand) stretched linearly, so that the
+/// deepest pike and the rest at both ends stay where the new share wants them.
+fn warped_motion<'a>(
+    tr: &'a Transcribed,
+    p: &[f64],
+    from: f64,
+    to: f64,
+    total_s: f64,
+) -> impl Fn(f64) -> (f64, f64) + 'a {
+    let motion = motion_of(tr, p);
+    move |t| {
+        let u = t / total_s;
+        let source = if u <= to {
+            u * from / to
+        } else {
+            from + (u - to) * (1.0 - from) / (1.0 - to)
+        };
+        motion(source * total_s)
+    }
 }
 
 /// Shares scanned by the `Free` search.
@@ -1872,7 +1919,7 @@ pub fn optimize(pb: &PressProblem) -> Result<OptimalPress, OptimizeError> {
     let planche = planche_torque_nm(&pb.model);
     let share = match pb.ghjf_share {
         GhjfShare::Fixed(s) => s,
-        GhjfShare::Free => free_share(pb, planche)?,
+        GhjfShare::Free => free_share(pb, planche)?.0,
     };
     let sol = solve_share(pb, planche, share, pb.solver.starts)?;
     let refinement = if pb.solver.refine {
@@ -2262,6 +2309,53 @@ mod tests {
         );
         assert!((b.shoulder[0] - PI).abs() < 1e-14 && (b.hip[0] - PI).abs() < 1e-14);
         assert!(a.shoulder[1].abs() + a.shoulder[2].abs() + b.hip[1].abs() + b.hip[2].abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_warped_motion_moves_ghjf_and_keeps_the_ends() {
+        let mut pb = problem();
+        pb.transcription.spans = COARSE_SPANS;
+        let planche = planche_torque_nm(&pb.model);
+        let sol = solve_share(&pb, planche, 0.35, 1).unwrap();
+        let motion = motion_of(&sol.tr, &sol.best.p);
+        let warped = warped_motion(&sol.tr, &sol.best.p, 0.35, 0.5, pb.time_s);
+        // (target share of T, source share): the ends, GHJF, and a point in each phase.
+        for (to, from) in [
+            (0.0, 0.0),
+            (0.25, 0.175),
+            (0.5, 0.35),
+            (0.75, 0.675),
+            (1.0, 1.0),
+        ] {
+            let (a, b) = (warped(to * pb.time_s), motion(from * pb.time_s));
+            assert!(
+                (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12,
+                "{to}: {a:?} {b:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_free_share_is_the_best_share_solved() {
+        // No share of the scan, solved from a start, does better than the share found.
+        let mut pb = problem();
+        pb.ghjf_share = GhjfShare::Free;
+        pb.transcription.spans = COARSE_SPANS;
+        let planche = planche_torque_nm(&pb.model);
+        let (share, value) = free_share(&pb, planche).unwrap();
+        assert!(
+            share > FREE_SHARE_RANGE.0 && share < FREE_SHARE_RANGE.1,
+            "{share}"
+        );
+        let (lo, hi) = FREE_SHARE_RANGE;
+        for k in 0..FREE_SHARE_SCAN {
+            let s = lo + (hi - lo) * k as f64 / (FREE_SHARE_SCAN - 1) as f64;
+            let cold = solve_share(&pb, planche, s, 1).unwrap().best.value;
+            assert!(
+                value <= cold + 1e-12,
+                "share {s}: {cold} < {value} at {share}"
+            );
+        }
     }
 
     #[test]

@@ -165,7 +165,10 @@ pub fn solve(
     for i in start {
         w.add(i);
     }
-    let max_iterations = 20 * (n + rows.len()).max(10);
+    // The press's QPs finish in at most a few hundred steps (every row in or out a few
+    // times); past this the method is cycling under rounding, and the caller retries with
+    // a safer QP sooner.
+    let max_iterations = 5 * n + rows.len() + 100;
     // After a full step x minimizes on the working set, though rounding leaves p a little
     // off zero (the more, the worse conditioned G is): then the multipliers decide.
     let mut at_minimum = false;
