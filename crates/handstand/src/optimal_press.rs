@@ -57,6 +57,7 @@
 //! solved (its motion's time warped onto the new GHJF), then all starts at the best share
 //! found.
 
+mod interior;
 pub(crate) mod qp;
 pub(crate) mod spline;
 
@@ -208,6 +209,18 @@ pub struct SolverOptions {
     /// Also solve on twice the spans, from the optimum, to report the transcription's error
     /// (`SolverReport::refinement`).
     pub refine: bool,
+    /// The QP method of the minimax objectives' steps.
+    pub minimax_qp: MinimaxQp,
+}
+
+/// How the epigraph QPs of the minimax objectives are solved (see `solve_minimax`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MinimaxQp {
+    /// The active-set method, from the previous step's working set (`qp`).
+    ActiveSet,
+    /// Mehrotra's interior point (`interior`): the refinement's, which starts on a
+    /// transcription without a working set.
+    InteriorPoint,
 }
 
 impl Default for SolverOptions {
@@ -217,6 +230,7 @@ impl Default for SolverOptions {
             max_iterations: 300,
             tolerance: 1e-10,
             refine: false,
+            minimax_qp: MinimaxQp::ActiveSet,
         }
     }
 }
@@ -1088,12 +1102,13 @@ fn solve_smooth(
         let first = reg.saturating_sub(1);
         let Some((sol, h_used)) = (first..QP_REGULARIZATION.len()).find_map(|k| {
             let mut gmat = regularized(&full, n, QP_REGULARIZATION[k]);
-            let mut sol = qp::solve(&gmat, &g, &rows, vec![0.0; n], &working);
+            let steps = qp::step_limit(n, rows.len());
+            let mut sol = qp::solve(&gmat, &g, &rows, vec![0.0; n], &working, steps);
             if sol == Err(qp::QpError::NotConvex) && curv.iter().any(|&c| c != 0.0) {
                 curv.fill(0.0);
                 full.clone_from(&h);
                 gmat = regularized(&full, n, QP_REGULARIZATION[k]);
-                sol = qp::solve(&gmat, &g, &rows, vec![0.0; n], &working);
+                sol = qp::solve(&gmat, &g, &rows, vec![0.0; n], &working, steps);
             }
             let sol = sol.ok()?;
             reg = k;
@@ -1259,9 +1274,18 @@ fn solve_minimax(
         g[(n + 1) * (n + 1) - 1] = EPIGRAPH_CURVATURE;
         let mut c: Vec<f64> = gj.iter().map(|x| eps * x).collect();
         c.push(1.0);
-        // A QP that cycles (a degenerate vertex the tie-breaking missed) is retried in a
-        // smaller trust region, from an empty working set.
-        let Ok(sol) = qp::solve(&g, &c, &qp.rows, vec![0.0; n + 1], &qp.working(&working)) else {
+        // A QP that fails (cycling at a degenerate vertex the tie-breaking missed, or the
+        // interior point's iteration limit) is retried in a smaller trust region, from an
+        // empty working set.
+        let zero = vec![0.0; n + 1];
+        let sol = match opts.minimax_qp {
+            MinimaxQp::ActiveSet => {
+                let steps = qp::step_limit(n + 1, qp.rows.len());
+                qp::solve(&g, &c, &qp.rows, zero, &qp.working(&working), steps)
+            }
+            MinimaxQp::InteriorPoint => interior::solve(&g, &c, &qp.rows, zero),
+        };
+        let Ok(sol) = sol else {
             radius *= 0.25;
             working.clear();
             if radius < 1e-12 {
@@ -1606,6 +1630,12 @@ fn motion_of<'a>(tr: &'a Transcribed, p: &[f64]) -> impl Fn(f64) -> (f64, f64) +
     move |t| (tr.knots.eval(&s, t)[0], tr.knots.eval(&h, t)[0])
 }
 
+/// The tolerance of the refinement's solve (on its predicted decrease, relative; the press
+/// itself is solved to `SolverOptions::tolerance`): its optimum only measures the
+/// transcription's error, which matters from 0.1 % up (`REFINEMENT_TOLERANCE` is 0.5 %), and
+/// a solve stopped here is within about 1e-6 of its optimum.
+pub const REFINEMENT_SOLVE_TOLERANCE: f64 = 1e-7;
+
 /// The optimum on twice the spans, from the one found: the transcription's error is about
 /// their difference.
 fn refined(
@@ -1616,7 +1646,10 @@ fn refined(
 ) -> Result<Refinement, OptimizeError> {
     let spans = 2 * pb.transcription.spans;
     let fine = Transcribed::new(pb, share, spans)?;
-    let out = solve_from_motion(pb, &fine, planche, motion_of(&sol.tr, &sol.best.p))
+    let mut loose = pb.clone();
+    loose.solver.tolerance = loose.solver.tolerance.max(REFINEMENT_SOLVE_TOLERANCE);
+    loose.solver.minimax_qp = MinimaxQp::InteriorPoint;
+    let out = solve_from_motion(&loose, &fine, planche, motion_of(&sol.tr, &sol.best.p))
         .ok_or(OptimizeError::NoStart)?;
     Ok(Refinement {
         spans,

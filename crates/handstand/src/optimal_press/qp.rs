@@ -141,14 +141,22 @@ fn is_active(r: &Row, x: &[f64]) -> bool {
 /// Degenerate steps in a row after which rows leave by Bland's rule (anti-cycling).
 const DEGENERATE_RUN: usize = 50;
 
+/// The steps after which `solve` gives up on a QP of `n` unknowns and `rows` rows: the
+/// press's QPs finish in at most a few hundred (every row in or out a few times); past this
+/// the method is cycling under rounding, and the caller retries with a safer QP sooner.
+pub fn step_limit(n: usize, rows: usize) -> usize {
+    5 * n + rows + 100
+}
+
 /// Solves the QP from the feasible `x0`, starting with the rows of `working` that are
-/// active at `x0` (a warm start).
+/// active at `x0` (a warm start), in at most `max_steps` steps (`IterationLimit` beyond).
 pub fn solve(
     g: &[f64],
     c: &[f64],
     rows: &[Row],
     x0: Vec<f64>,
     working: &[usize],
+    max_steps: usize,
 ) -> Result<QpSolution, QpError> {
     let n = c.len();
     let ginv = inverse(g, n)?;
@@ -165,15 +173,11 @@ pub fn solve(
     for i in start {
         w.add(i);
     }
-    // The press's QPs finish in at most a few hundred steps (every row in or out a few
-    // times); past this the method is cycling under rounding, and the caller retries with
-    // a safer QP sooner.
-    let max_iterations = 5 * n + rows.len() + 100;
     // After a full step x minimizes on the working set, though rounding leaves p a little
     // off zero (the more, the worse conditioned G is): then the multipliers decide.
     let mut at_minimum = false;
     let mut degenerate_run = 0;
-    for _ in 0..max_iterations {
+    for _ in 0..max_steps {
         let q: Vec<f64> = (0..n)
             .map(|i| (0..n).map(|j| g[i * n + j] * x[j]).sum::<f64>() + c[i])
             .collect();
@@ -593,7 +597,7 @@ mod tests {
             row(&[0], &[-1.0], 0.0),
             row(&[1], &[-1.0], 0.0),
         ];
-        let s = solve(&g, &c, &rows, vec![2.0, 0.0], &[2, 4]).unwrap();
+        let s = solve(&g, &c, &rows, vec![2.0, 0.0], &[2, 4], 100).unwrap();
         assert!(
             (s.x[0] - 1.4).abs() < 1e-12 && (s.x[1] - 1.7).abs() < 1e-12,
             "{:?}",
@@ -618,7 +622,7 @@ mod tests {
             row(&[0, 1], &[1.0, 2.0], 3.0),
         ];
         for working in [vec![], vec![2, 3], vec![0, 1, 2, 3, 4]] {
-            let s = solve(&g, &c, &rows, vec![0.0, 0.0], &working).unwrap();
+            let s = solve(&g, &c, &rows, vec![0.0, 0.0], &working, 100).unwrap();
             assert!((s.x[0] - 1.0).abs() < 1e-12 && (s.x[1] - 1.0).abs() < 1e-12);
             assert!(s.working.len() <= 2 && s.multipliers.iter().all(|&m| m >= 0.0));
             let mut grad = [2.0 * s.x[0] - 4.0, 2.0 * s.x[1] - 4.0];
@@ -636,12 +640,12 @@ mod tests {
         let g = [4.0, 1.0, 1.0, 3.0];
         let c = [1.0, 2.0];
         let rows = [row(&[0], &[1.0], 10.0)];
-        let s = solve(&g, &c, &rows, vec![0.0, 0.0], &[]).unwrap();
+        let s = solve(&g, &c, &rows, vec![0.0, 0.0], &[], 100).unwrap();
         // G x = -c: x = (-1/11, -7/11).
         assert!((s.x[0] + 1.0 / 11.0).abs() < 1e-14 && (s.x[1] + 7.0 / 11.0).abs() < 1e-14);
         assert!(s.working.is_empty());
         assert_eq!(
-            solve(&[0.0, 0.0, 0.0, -1.0], &c, &rows, vec![0.0; 2], &[]),
+            solve(&[0.0, 0.0, 0.0, -1.0], &c, &rows, vec![0.0; 2], &[], 100),
             Err(QpError::NotConvex)
         );
     }
