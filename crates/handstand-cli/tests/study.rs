@@ -58,6 +58,22 @@ fn study_writes_every_file_it_promises() {
     assert!(
         html.contains("The paper's open questions") && html.contains("per 10&deg; more flexion")
     );
+    // A least-peak solve that stopped at its iteration limit is marked, and the note names it
+    // with its KKT residual.
+    let marked = html.matches("*</td>").count();
+    let note = html
+        .split("<p>* The solve stopped at its iteration limit")
+        .nth(1);
+    assert_eq!(marked > 0, note.is_some(), "{marked} marks");
+    if let Some(note) = note {
+        let named = note
+            .split("</p>")
+            .next()
+            .unwrap()
+            .matches("KKT residual")
+            .count();
+        assert_eq!(named, marked, "{note}");
+    }
     // Subject 5, the press that did not complete: the best press from its IP stays within
     // the example capacities where the film does not.
     assert!(

@@ -186,7 +186,8 @@ pub fn section(presses: &[StudiedPress]) -> String {
             for h in FLEXIBILITY_LIMITS_DEG {
                 match o.flexibility.iter().find(|f| f.hip_min_deg == h) {
                     Some(f) => {
-                        let _ = write!(out, "<td>{}</td>", fixed(f.peak_pct_planche, 1));
+                        let mark = if f.converged { "" } else { "*" };
+                        let _ = write!(out, "<td>{}{mark}</td>", fixed(f.peak_pct_planche, 1));
                     }
                     None => out.push_str("<td>-</td>"),
                 }
@@ -199,6 +200,26 @@ pub fn section(presses: &[StudiedPress]) -> String {
             );
         }
         out.push_str("</table></div>");
+        let stopped: Vec<String> = done
+            .iter()
+            .flat_map(|(p, o)| {
+                o.flexibility.iter().filter(|f| !f.converged).map(|f| {
+                    format!(
+                        "{} at {:.0}&deg; (KKT residual {:.1e})",
+                        escape(&p.label),
+                        f.hip_min_deg,
+                        f.kkt_residual
+                    )
+                })
+            })
+            .collect();
+        if !stopped.is_empty() {
+            let _ = write!(
+                out,
+                "<p>* The solve stopped at its iteration limit before meeting its convergence test ({}): its press meets every constraint, so the value is an upper bound of the least peak.</p>",
+                stopped.join("; ")
+            );
+        }
     }
     for p in presses {
         match &p.strength {

@@ -138,6 +138,11 @@ pub struct FlexibilityPoint {
     pub peak_pct_planche: f64,
     /// Its J, s.
     pub effort: f64,
+    /// Whether its minimax met the convergence test; false where it stopped at the
+    /// iteration limit (its press is still feasible, so the peak an upper bound of the least).
+    pub converged: bool,
+    /// The minimax's KKT residual at its last iterate (`SolverReport::kkt_residual`).
+    pub kkt_residual: f64,
 }
 
 /// The paper's open questions for one press (its Discussion): the press of least effort
@@ -212,6 +217,8 @@ pub fn optimal_answers(film: &Analysis, subject: &Subject) -> Result<OptimalAnsw
             hip_min_deg: h,
             peak_pct_planche: a.shoulder_peak().pct_planche.abs(),
             effort: o.effort,
+            converged: o.solver.converged,
+            kkt_residual: o.solver.kkt_residual.unwrap_or(f64::NAN),
         });
         previous = Some(o);
     }
@@ -505,12 +512,15 @@ mod tests {
         assert!(ans.ghjf_share > 0.0 && ans.ghjf_share < 1.0);
         let limits: Vec<f64> = ans.flexibility.iter().map(|p| p.hip_min_deg).collect();
         assert_eq!(limits, FLEXIBILITY_LIMITS_DEG);
-        // Peaks are magnitudes of a real press: between the paper's range for films and zero.
+        // Peaks are magnitudes of a real press: between the paper's range for films and zero;
+        // each minimax reports its KKT residual, small where it says it converged.
         for p in &ans.flexibility {
             assert!(
                 p.peak_pct_planche > 20.0 && p.peak_pct_planche < 100.0,
                 "{p:?}"
             );
+            assert!(p.kkt_residual.is_finite() && p.kkt_residual >= 0.0, "{p:?}");
+            assert!(!p.converged || p.kkt_residual < 1e-4, "{p:?}");
         }
         for w in ans.flexibility.windows(2) {
             assert!(
