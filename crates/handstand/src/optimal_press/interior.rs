@@ -54,11 +54,45 @@ struct Newton<'a> {
     n: usize,
     s: &'a [f64],
     lambda: &'a [f64],
-    r_d: &'a [f64],
-    r_p: &'a [f64],
+    r_d: Vec<f64>,
+    r_p: Vec<f64>,
 }
 
-impl Newton<'_> {
+impl<'a> Newton<'a> {
+    /// The system at `(s, lambda)` with the residuals `(r_d, r_p)`: the normal matrix's lower
+    /// triangle (all that `cholesky` reads), each pair of a row's entries once, a pair on
+    /// one unknown (a row may name it twice) counted twice, then its factor.
+    fn new(
+        g: &[f64],
+        rows: &'a [Row],
+        s: &'a [f64],
+        lambda: &'a [f64],
+        (r_d, r_p): (Vec<f64>, Vec<f64>),
+    ) -> Result<Self, QpError> {
+        let n = r_d.len();
+        let mut normal = g.to_vec();
+        for (i, r) in rows.iter().enumerate() {
+            let d = lambda[i] / s[i];
+            for (p, (&a, &ca)) in r.idx.iter().zip(&r.coef).enumerate() {
+                let da = d * ca;
+                for (q, (&b, &cb)) in r.idx[..=p].iter().zip(&r.coef).enumerate() {
+                    let twice = if q < p && a == b { 2.0 } else { 1.0 };
+                    normal[a.max(b) * n + a.min(b)] += twice * da * cb;
+                }
+            }
+        }
+        let l = cholesky(&normal, n).ok_or(QpError::NotConvex)?;
+        Ok(Newton {
+            rows,
+            l,
+            n,
+            s,
+            lambda,
+            r_d,
+            r_p,
+        })
+    }
+
     fn step(&self, r_c: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let (s, lambda) = (self.s, self.lambda);
         let shifted: Vec<f64> = (0..s.len())
@@ -105,22 +139,6 @@ pub fn solve(g: &[f64], c: &[f64], rows: &[Row], x0: Vec<f64>) -> Result<QpSolut
             .collect();
         (r_d, r_p)
     };
-    // The normal matrix's lower triangle (all that `cholesky` reads): each pair of a row's
-    // entries once, a pair on one unknown (a row may name it twice) counted twice.
-    let factor = |s: &[f64], lambda: &[f64]| {
-        let mut normal = g.to_vec();
-        for (i, r) in rows.iter().enumerate() {
-            let d = lambda[i] / s[i];
-            for (p, (&a, &ca)) in r.idx.iter().zip(&r.coef).enumerate() {
-                let da = d * ca;
-                for (q, (&b, &cb)) in r.idx[..=p].iter().zip(&r.coef).enumerate() {
-                    let twice = if q < p && a == b { 2.0 } else { 1.0 };
-                    normal[a.max(b) * n + a.min(b)] += twice * da * cb;
-                }
-            }
-        }
-        cholesky(&normal, n).ok_or(QpError::NotConvex)
-    };
     let scale_c = 1.0 + c.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let scale_b = 1.0 + rows.iter().fold(0.0f64, |a, r| a.max(r.bound.abs()));
     // The start (Nocedal & Wright, p. 484): the rows' slacks at x0 and unit multipliers, moved
@@ -131,16 +149,7 @@ pub fn solve(g: &[f64], c: &[f64], rows: &[Row], x0: Vec<f64>) -> Result<QpSolut
         .collect();
     let mut lambda = vec![1.0; m];
     {
-        let (r_d, r_p) = residuals(&x, &s, &lambda);
-        let newton = Newton {
-            rows,
-            l: factor(&s, &lambda)?,
-            n,
-            s: &s,
-            lambda: &lambda,
-            r_d: &r_d,
-            r_p: &r_p,
-        };
+        let newton = Newton::new(g, rows, &s, &lambda, residuals(&x, &s, &lambda))?;
         let r_c: Vec<f64> = s.iter().zip(&lambda).map(|(a, b)| a * b).collect();
         let (_, dlambda, ds) = newton.step(&r_c);
         let floor = 1e-4 * scale_b.min(scale_c);
@@ -172,15 +181,7 @@ pub fn solve(g: &[f64], c: &[f64], rows: &[Row], x0: Vec<f64>) -> Result<QpSolut
                 working,
             });
         }
-        let newton = Newton {
-            rows,
-            l: factor(&s, &lambda)?,
-            n,
-            s: &s,
-            lambda: &lambda,
-            r_d: &r_d,
-            r_p: &r_p,
-        };
+        let newton = Newton::new(g, rows, &s, &lambda, (r_d, r_p))?;
         // Predictor: the affine-scaling step, and how far it gets.
         let r_aff: Vec<f64> = s.iter().zip(&lambda).map(|(a, b)| a * b).collect();
         let (_, dl_aff, ds_aff) = newton.step(&r_aff);
@@ -211,29 +212,14 @@ pub fn solve(g: &[f64], c: &[f64], rows: &[Row], x0: Vec<f64>) -> Result<QpSolut
 
 #[cfg(test)]
 mod tests {
+    use super::super::qp::tests::{example_16_4, row};
     use super::*;
-
-    fn row(idx: &[usize], coef: &[f64], bound: f64) -> Row {
-        Row {
-            idx: idx.to_vec(),
-            coef: coef.to_vec(),
-            bound,
-        }
-    }
 
     #[test]
     fn nocedal_wright_example_16_4() {
         // The active-set method's example: the solution (1.4, 1.7), the first row binding
         // with multiplier 0.8, the others free.
-        let g = [2.0, 0.0, 0.0, 2.0];
-        let c = [-2.0, -5.0];
-        let rows = [
-            row(&[0, 1], &[-1.0, 2.0], 2.0),
-            row(&[0, 1], &[1.0, 2.0], 6.0),
-            row(&[0, 1], &[1.0, -2.0], 2.0),
-            row(&[0], &[-1.0], 0.0),
-            row(&[1], &[-1.0], 0.0),
-        ];
+        let (g, c, rows) = example_16_4();
         let s = solve(&g, &c, &rows, vec![2.0, 0.0]).unwrap();
         assert!(
             (s.x[0] - 1.4).abs() < 1e-9 && (s.x[1] - 1.7).abs() < 1e-9,

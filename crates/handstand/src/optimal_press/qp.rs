@@ -544,15 +544,31 @@ fn independent_subset_v1(ginv: &[f64], n: usize, rows: &[Row], w: &[usize]) -> V
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
-    fn row(idx: &[usize], coef: &[f64], bound: f64) -> Row {
+    pub(in crate::optimal_press) fn row(idx: &[usize], coef: &[f64], bound: f64) -> Row {
         Row {
             idx: idx.to_vec(),
             coef: coef.to_vec(),
             bound,
         }
+    }
+
+    /// Nocedal & Wright's Example 16.4: min (x1 - 1)² + (x2 - 2.5)² under five rows, as
+    /// `(G, c, rows)`; the solution is (1.4, 1.7), the first row binding with multiplier 0.8.
+    pub(in crate::optimal_press) fn example_16_4() -> ([f64; 4], [f64; 2], [Row; 5]) {
+        (
+            [2.0, 0.0, 0.0, 2.0],
+            [-2.0, -5.0],
+            [
+                row(&[0, 1], &[-1.0, 2.0], 2.0),
+                row(&[0, 1], &[1.0, 2.0], 6.0),
+                row(&[0, 1], &[1.0, -2.0], 2.0),
+                row(&[0], &[-1.0], 0.0),
+                row(&[1], &[-1.0], 0.0),
+            ],
+        )
     }
 
     #[test]
@@ -586,17 +602,8 @@ mod tests {
 
     #[test]
     fn nocedal_wright_example_16_4() {
-        // min (x1 - 1)² + (x2 - 2.5)² s.t. the five constraints of N&W Example 16.4,
-        // from (2, 0): the solution is (1.4, 1.7) with the first constraint active.
-        let g = [2.0, 0.0, 0.0, 2.0];
-        let c = [-2.0, -5.0];
-        let rows = [
-            row(&[0, 1], &[-1.0, 2.0], 2.0),
-            row(&[0, 1], &[1.0, 2.0], 6.0),
-            row(&[0, 1], &[1.0, -2.0], 2.0),
-            row(&[0], &[-1.0], 0.0),
-            row(&[1], &[-1.0], 0.0),
-        ];
+        // From (2, 0), with rows 2 and 4 active there.
+        let (g, c, rows) = example_16_4();
         let s = solve(&g, &c, &rows, vec![2.0, 0.0], &[2, 4], 100).unwrap();
         assert!(
             (s.x[0] - 1.4).abs() < 1e-12 && (s.x[1] - 1.7).abs() < 1e-12,
