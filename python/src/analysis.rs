@@ -8,9 +8,10 @@ use crate::trial::Trial;
 use crate::{handstand_error, HandstandError};
 use handstand::analysis::analyze as analyze_trial;
 use handstand::uncertainty::assess;
-use handstand_cli::analyze_cmd::{context, placed, summary_with_bands};
-use handstand_cli::failure::io_failure;
-use handstand_cli::Failure;
+use handstand_app::error::io_error;
+use handstand_app::outputs::summary_with_bands;
+use handstand_app::source::{context, placed};
+use handstand_app::Error;
 use handstand_io::output::{write_timeseries_with_bands, TrialRow};
 use handstand_io::subject_toml::LoadedSubject;
 use handstand_io::summary::Summary;
@@ -42,7 +43,7 @@ impl Analysis {
         trial: &Trial,
         subject: &LoadedSubject,
         options: &AnalyzeOptions,
-    ) -> Result<Self, Failure> {
+    ) -> Result<Self, Error> {
         let model_options = options.input.analysis_options();
         let a = analyze_trial(&trial.loaded.trial, &subject.subject, &model_options)
             .map_err(|e| placed(&trial.source, &trial.loaded, subject, e))?;
@@ -57,8 +58,8 @@ impl Analysis {
         });
         let ctx = context(&trial.source, &trial.loaded, subject, trial.synthetic);
         let mut timeseries = Vec::new();
-        write_timeseries_with_bands(&mut timeseries, &a, bands.as_ref())
-            .map_err(|e| Failure(format!("cannot render the time series: {e}")))?;
+        write_timeseries_with_bands(&mut timeseries, &a, bands.as_ref(), &[])
+            .map_err(|e| io_error(Path::new("timeseries.csv"), "render", e))?;
         let summary = summary_json(&a, &ctx, bands.as_ref())?;
         Ok(Analysis {
             timeseries_csv: String::from_utf8_lossy(&timeseries).into_owned(),
@@ -107,11 +108,17 @@ fn summary_json(
     a: &handstand::analysis::Analysis,
     ctx: &handstand_io::output::SummaryContext,
     bands: Option<&handstand::uncertainty::Uncertainty>,
-) -> Result<String, Failure> {
+) -> Result<String, Error> {
     let s = summary_with_bands(a, ctx, bands);
     serde_json::to_string_pretty(&s)
         .map(|t| t + "\n")
-        .map_err(|e| Failure(format!("cannot encode the summary: {e}")))
+        .map_err(|e| {
+            io_error(
+                Path::new("summary.json"),
+                "encode",
+                std::io::Error::other(e),
+            )
+        })
 }
 
 #[pymethods]
@@ -210,13 +217,13 @@ impl Analysis {
     }
 }
 
-fn write_files(dir: &Path, files: &[(&str, &str)]) -> Result<Vec<PathBuf>, Failure> {
-    std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, "create the output folder", e))?;
+fn write_files(dir: &Path, files: &[(&str, &str)]) -> Result<Vec<PathBuf>, Error> {
+    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, "create the output folder", e))?;
     files
         .iter()
         .map(|(name, text)| {
             let path = dir.join(name);
-            std::fs::write(&path, text).map_err(|e| io_failure(&path, "write", e))?;
+            std::fs::write(&path, text).map_err(|e| io_error(&path, "write", e))?;
             Ok(path)
         })
         .collect()
@@ -308,11 +315,11 @@ pub fn expand_trials(paths: Vec<PathBuf>) -> PyResult<Vec<PathBuf>> {
     for p in &paths {
         crate::require_exists(p)?;
     }
-    handstand_cli::analyze_cmd::expand(&paths).map_err(handstand_error)
+    handstand_app::source::expand(&paths).map_err(handstand_error)
 }
 
 /// A unique folder name per trial (its file stem), as `handstand analyze` names them.
 #[pyfunction]
 pub fn folder_names(trials: Vec<PathBuf>) -> Vec<String> {
-    handstand_cli::analyze_cmd::folder_names(&trials)
+    handstand_app::source::folder_names(&trials)
 }

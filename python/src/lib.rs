@@ -1,13 +1,14 @@
-//! `handstand._handstand`: the native half of the Python package. Every option is parsed by
-//! the command line's own clap structs (`handstand_cli`), so Python gets the CLI's flags,
-//! validation and messages; the computation runs with the GIL released.
+//! `handstand._handstand`: the native half of the Python package, over the application layer
+//! (`handstand_app`): every option is parsed by its clap structs, so Python gets the same
+//! validation as the command line, and its errors name keyword arguments (`units="mm"`), not
+//! flags; the computation runs with the GIL released.
 
 mod analysis;
 mod options;
 mod subject;
 mod trial;
 
-use handstand_cli::Failure;
+use handstand_app::{Error, Spelling};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
 use pyo3::prelude::*;
@@ -17,13 +18,13 @@ create_exception!(
     _handstand,
     HandstandError,
     PyValueError,
-    "A trial, subject or option that handstand cannot use; the message is the command line's, \
-     naming the file, line and column or key at fault."
+    "A trial, subject or option that handstand cannot use; the message names the file, line \
+     and column or key at fault, and the keyword argument that would help."
 );
 
-/// The CLI's failure as a Python exception.
-pub(crate) fn handstand_error(f: Failure) -> PyErr {
-    HandstandError::new_err(f.0)
+/// The application layer's error as a Python exception, options named as keyword arguments.
+pub(crate) fn handstand_error(e: Error) -> PyErr {
+    HandstandError::new_err(e.render(Spelling::Keywords))
 }
 
 /// FileNotFoundError for a path that is not there, before any reader sees it: Python code

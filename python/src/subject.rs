@@ -123,7 +123,7 @@ fn toml_of_dict(d: &Bound<'_, PyDict>) -> PyResult<String> {
 impl Subject {
     fn parse(file: &Path, toml: String) -> PyResult<Self> {
         let loaded = parse_subject(file, &toml)
-            .map_err(|e| crate::handstand_error(handstand_cli::Failure::from(e)))?;
+            .map_err(|e| crate::handstand_error(handstand_app::Error::Input(e)))?;
         Ok(Subject { loaded, toml })
     }
 

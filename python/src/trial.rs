@@ -9,10 +9,9 @@ use clap::ValueEnum;
 use handstand::analysis::{Trial as ModelTrial, COORDINATE_NAMES};
 use handstand::gaps::DEFAULT_MAX_GAP_FRAMES;
 use handstand::segments::{table_by_name, Subject as ModelSubject};
-use handstand_cli::analyze_cmd::declares_synthetic;
-use handstand_cli::failure::Spelling;
-use handstand_cli::input::{load_trial_spelled, InputArgs, UnitArg};
-use handstand_cli::Failure;
+use handstand_app::input::{load_trial, InputArgs, UnitArg};
+use handstand_app::source::declares_synthetic;
+use handstand_app::Error;
 use handstand_io::formats::markers::MarkerSet;
 use handstand_io::read::{preprocess, FilledRun, Format, LoadedTrial, Location, ReadOptions};
 use handstand_io::trial_csv::JOINT_COLUMNS;
@@ -123,10 +122,14 @@ impl Trial {
         coordinates: &[f64],
         unit: Unit,
         options: &ReadOptions,
-    ) -> Result<LoadedTrial, Failure> {
+    ) -> Result<LoadedTrial, Error> {
         let set = marker_set(time_s, coordinates, unit);
-        preprocess(Path::new(ARRAY_TRIAL), Format::Csv, set, options)
-            .map_err(|e| Failure::from_input(e, Spelling::Keywords))
+        Ok(preprocess(
+            Path::new(ARRAY_TRIAL),
+            Format::Csv,
+            set,
+            options,
+        )?)
     }
 
     /// Reads `path` with the CLI's reader options; `subject` only matters for
@@ -140,9 +143,7 @@ impl Trial {
     ) -> PyResult<Self> {
         require_exists(path)?;
         let loaded = py
-            .allow_threads(|| {
-                load_trial_spelled(path, formats, max_gap, subject, Spelling::Keywords)
-            })
+            .allow_threads(|| load_trial(path, formats, max_gap, subject))
             .map_err(handstand_error)?;
         Ok(Trial {
             loaded,

@@ -71,7 +71,7 @@ def test_study_of_one_press(tmp_path):
 
 
 def test_command_errors():
-    with pytest.raises(handstand.HandstandError, match="--ghjf-share"):
+    with pytest.raises(handstand.HandstandError, match="ghjf_share="):
         handstand.optimize(subject=SUBJECT, time=6.0)
     with pytest.raises(TypeError, match="simulate\\(\\) got an unexpected keyword argument 'plann'"):
         handstand.simulate(subject=SUBJECT, plann="examples/plan.toml")

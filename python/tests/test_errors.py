@@ -51,7 +51,7 @@ def test_bad_subject_names_the_key(cli, tmp_path):
 def test_bad_option_value_is_the_cli_message(cli, tmp_path):
     with pytest.raises(handstand.HandstandError) as e:
         handstand.analyze(EXAMPLES[0], subject=SUBJECT, cutoff="-3")
-    assert str(e.value) == "invalid value '-3' for '--cutoff <CUTOFF>': '-3' is not a cutoff: give a positive number of Hz, auto or none"
+    assert str(e.value) == "invalid value '-3' for 'cutoff=': '-3' is not a cutoff: give a positive number of Hz, auto or none"
     with pytest.raises(handstand.HandstandError, match="the frame rate must be a positive number"):
         handstand.read_trial(EXAMPLES[0], fps=-1.0)
     with pytest.raises(handstand.HandstandError, match="drop side="):

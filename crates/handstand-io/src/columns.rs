@@ -3,8 +3,9 @@
 //! frame. The CSV writer (`output::write_timeseries`), docs/OUTPUTS.md (`markdown`) and the
 //! report (`column`) all take them from `COLUMNS`.
 
-use handstand::analysis::Analysis;
-use handstand::strength::Direction;
+use handstand::analysis::{Analysis, FrameValue};
+use handstand::strength::{utilisation_series, Capacities, Direction};
+use handstand::study::over_normalized_time;
 use handstand::uncertainty::SERIES;
 
 /// One cell of `timeseries.csv`.
@@ -329,6 +330,100 @@ pub const TIME_FROM_IP_COLUMN: &str = "time_from_ip_s";
 /// The utilisation column of `strength` for one joint and direction.
 pub fn utilisation_column(d: Direction) -> String {
     format!("{}_utilisation", d.name())
+}
+
+/// A column a command appends to `timeseries.csv`: its name and a value per frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExtraColumn {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+/// The columns `strength` appends to a motion's timeseries: `TIME_FROM_IP_COLUMN` (the
+/// frame's time less `t0_s`, the film's start on `a`'s clock) and a `utilisation_column`
+/// per joint and direction.
+pub fn utilisation_columns(a: &Analysis, caps: &Capacities, t0_s: f64) -> Vec<ExtraColumn> {
+    let u = utilisation_series(a, caps);
+    let mut out = vec![ExtraColumn {
+        name: TIME_FROM_IP_COLUMN.to_string(),
+        values: a.frames.iter().map(|f| f.time_s - t0_s).collect(),
+    }];
+    out.extend(
+        Direction::ALL
+            .iter()
+            .enumerate()
+            .map(|(j, &d)| ExtraColumn {
+                name: utilisation_column(d),
+                values: u.iter().map(|row| row[j]).collect(),
+            }),
+    );
+    out
+}
+
+/// The quantities `comparison.csv` (`simulate --like`) sets side by side, film then
+/// simulation: name (with its unit), meaning, and the value of a frame.
+pub const COMPARISON_SERIES: [(&str, &str, FrameValue); 4] = [
+    ("omega2_rad_s", "trunk angular velocity", |f| {
+        f.omega_rad_s[1]
+    }),
+    ("omega3_rad_s", "legs angular velocity", |f| {
+        f.omega_rad_s[2]
+    }),
+    ("shoulder_angle_deg", "shoulder angle S", |f| {
+        f.shoulder_angle_rad.to_degrees()
+    }),
+    (
+        "T_shoulder_pct_planche",
+        "shoulder torque as a percentage of the planche torque",
+        |f| f.shoulder_pct_planche,
+    ),
+];
+
+/// Points of normalized time in `comparison.csv`: 0, 1, ..., 100 % of the press.
+pub const COMPARISON_POINTS: usize = 101;
+
+/// `comparison.csv`: film and simulation at `COMPARISON_POINTS` points of normalized time,
+/// IP to FP (`handstand::study::over_normalized_time`), `film_<name>` then `sim_<name>` for
+/// each of `COMPARISON_SERIES`.
+pub fn comparison_csv(film: &Analysis, sim: &Analysis) -> String {
+    let n = COMPARISON_POINTS;
+    let series: Vec<(Vec<f64>, Vec<f64>)> = COMPARISON_SERIES
+        .iter()
+        .map(|(_, _, g)| {
+            (
+                over_normalized_time(film, n, g),
+                over_normalized_time(sim, n, g),
+            )
+        })
+        .collect();
+    let mut out = String::from("pct_of_press");
+    for (name, _, _) in &COMPARISON_SERIES {
+        out.push_str(&format!(",film_{name},sim_{name}"));
+    }
+    out.push('\n');
+    for i in 0..n {
+        out.push_str(&format!("{i}"));
+        for (f, s) in &series {
+            out.push_str(&format!(",{:.6},{:.6}", f[i], s[i]));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The table of docs/OUTPUTS.md that describes `comparison.csv`.
+pub fn comparison_markdown() -> String {
+    let mut out = String::from(
+        "| column | meaning |\n|---|---|\n| `pct_of_press` | normalized time, % of the press from IP (0) to FP (100) |\n",
+    );
+    for (name, meaning, _) in &COMPARISON_SERIES {
+        for (who, whose) in [("film", "the film's"), ("sim", "the simulation's")] {
+            out.push_str(&format!(
+                "| `{who}_{name}` | {whose} {meaning}, linearly interpolated at that time |\n"
+            ));
+        }
+    }
+    out
 }
 
 /// Escapes a table cell of Markdown.

@@ -1,7 +1,7 @@
 //! Writing an analysis: `timeseries.csv` (one row per frame, the columns of
 //! `columns::COLUMNS`) and `trials.csv` (one row per trial, from each one's `Summary`).
 
-use crate::columns::{band_columns, Cell, COLUMNS};
+use crate::columns::{band_columns, Cell, ExtraColumn, COLUMNS};
 pub use crate::summary::{summary, Summary, SummaryContext};
 use handstand::analysis::Analysis;
 use handstand::uncertainty::{Uncertainty, SERIES};
@@ -64,21 +64,23 @@ pub fn push_fixed(out: &mut Vec<u8>, v: f64, fallback: &mut ryu::Buffer) {
 /// `push_fixed`, an empty cell for a value that is not finite (a frame with no balance
 /// angle).
 pub fn write_timeseries<W: Write>(w: &mut W, a: &Analysis) -> io::Result<()> {
-    write_timeseries_with_bands(w, a, None)
+    write_timeseries_with_bands(w, a, None, &[])
 }
 
 /// `write_timeseries`, and with `bands` the two columns of `columns::band_columns` for each
 /// of the quantities `handstand::uncertainty::SERIES` names, after the usual columns (which
-/// keep their order).
+/// keep their order); then the `extra` columns a command adds (`columns::utilisation_columns`).
 pub fn write_timeseries_with_bands<W: Write>(
     w: &mut W,
     a: &Analysis,
     bands: Option<&Uncertainty>,
+    extra: &[ExtraColumn],
 ) -> io::Result<()> {
     let mut header: Vec<String> = COLUMNS.iter().map(|c| c.name.to_string()).collect();
     if bands.is_some() {
         header.extend(SERIES.iter().flat_map(|(name, _)| band_columns(name)));
     }
+    header.extend(extra.iter().map(|c| c.name.clone()));
     w.write_all(header.join(",").as_bytes())?;
     w.write_all(b"\n")?;
     let mut buf = ryu::Buffer::new();
@@ -101,6 +103,9 @@ pub fn write_timeseries_with_bands<W: Write>(
         for b in bands.iter().flat_map(|u| &u.series) {
             put(&mut line, Cell::Number(b.p05[k]));
             put(&mut line, Cell::Number(b.p95[k]));
+        }
+        for c in extra {
+            put(&mut line, Cell::Number(c.values[k]));
         }
         line.push(b'\n');
         w.write_all(&line)?;

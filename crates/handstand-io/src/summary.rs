@@ -7,7 +7,13 @@
 //! before and after the types existed compare equal line by line.
 
 use handstand::analysis::{Analysis, CutoffUsed, COORDINATE_NAMES};
+use handstand::optimal_press::{
+    GhjfShare, OptimalPress, PressProblem, REFINEMENT_TOLERANCE, STARTS_AGREE,
+};
 use handstand::segments::LinkId;
+use handstand::strength::StrengthCheck;
+use handstand::study::HipVariant;
+use handstand::synthesis::PressPlan;
 use handstand::uncertainty::{Counted, Source, Uncertainty};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -697,4 +703,143 @@ pub struct OptimalCheck {
     pub ghjf_share: f64,
     pub hip_min_deg: f64,
     pub time_s: f64,
+}
+
+/// The summary of a simulation: the analysis summary (synthetic, from `source`) plus the
+/// plan (`simulation`) and the deeper-pike variants (`hip_variants`).
+pub fn simulation_summary(
+    sim: &Analysis,
+    plan: &PressPlan,
+    variants: &[HipVariant],
+    source: &str,
+) -> Summary {
+    let ctx = SummaryContext {
+        input: source.to_string(),
+        synthetic: true,
+        ..Default::default()
+    };
+    let mut s = summary(sim, &ctx);
+    s.simulation = Some(SimulationSummary {
+        ghjf_key: plan.ghjf,
+        key_postures: plan
+            .keys
+            .iter()
+            .map(|k| KeyPostureSummary {
+                cm_x_m: k.cm_x_m,
+                hip_deg: k.hip_rad.to_degrees(),
+                shoulder_deg: k.shoulder_rad.to_degrees(),
+                time_s: k.time_s,
+            })
+            .collect(),
+        profile: format!("{:?}", plan.profile),
+        sample_rate_hz: plan.sample_rate_hz,
+        wrist: format!("{:?}", plan.wrist),
+    });
+    s.hip_variants = Some(
+        variants
+            .iter()
+            .map(|v| HipVariantSummary {
+                folder: variant_folder(v.reduction_deg),
+                impulse_change_pct: v.impulse_change_pct,
+                peak_change_pct_points: v.peak_change_pct_points,
+                peak_shoulder_pct_planche: v.analysis.shoulder_peak().pct_planche,
+                reduction_deg: v.reduction_deg,
+                shoulder_impulse_Nms: v.analysis.shoulder_impulse_nms(),
+            })
+            .collect(),
+    );
+    s
+}
+
+/// The folder of a deeper-pike variant: `hip_minus_10` for a reduction of 10 degrees,
+/// `hip_plus_10` for -10 (a shallower pike).
+pub fn variant_folder(reduction_deg: f64) -> String {
+    let sign = if reduction_deg < 0.0 { "plus" } else { "minus" };
+    format!(
+        "hip_{sign}_{}",
+        format!("{}", reduction_deg.abs()).replace('.', "_")
+    )
+}
+
+/// An optimal press's summary: the analysis summary `s` of its motion with the `objective`,
+/// `solver` and `optimization` sections and the solver's warnings (starts that reached other
+/// optima, a transcription too coarse); `like` the film it was taken from.
+pub fn with_optimal_sections(
+    mut s: Summary,
+    pb: &PressProblem,
+    press: &OptimalPress,
+    solve_s: f64,
+    like: Option<&str>,
+) -> Summary {
+    s.objective = Some(ObjectiveSummary {
+        effort_J_s: press.effort,
+        name: press.objective.name().to_string(),
+        value: press.objective_value,
+    });
+    let r = &press.solver;
+    s.solver = Some(SolverSummary {
+        converged: r.converged,
+        converged_starts: r.converged_starts,
+        converged_to: r
+            .refinement
+            .map(|f| f.relative_change(press.objective_value)),
+        differing_starts: r.differing_starts.clone(),
+        iterations: r.iterations,
+        kkt_residual: r.kkt_residual,
+        refinement: r
+            .refinement
+            .iter()
+            .map(|f| RefinementSummary {
+                spans: f.spans,
+                value: f.value,
+            })
+            .collect(),
+        solve_s,
+        spans: pb.transcription.spans,
+        spread: r.spread,
+        starts: r.starts,
+        value: press.objective_value,
+    });
+    if !r.differing_starts.is_empty() {
+        s.warnings.push(format!(
+            "starts {:?} of {} reached other local optima (objective more than {} relative above the best's): the press written is the best found, not proven the global optimum",
+            r.differing_starts, r.starts, STARTS_AGREE
+        ));
+    }
+    if let Some(f) = r.refinement {
+        if f.relative_change(press.objective_value) > REFINEMENT_TOLERANCE {
+            s.warnings.push(format!(
+                "the objective on {} spans ({:.5}) differs by {:.2} % from that on {} ({:.5}): the transcription is coarse for this press, try a larger --spans",
+                pb.transcription.spans, press.objective_value, 100.0 * f.relative_change(press.objective_value), f.spans, f.value
+            ));
+        }
+    }
+    s.optimization = Some(OptimizationSummary {
+        ghjf_share: press.ghjf_share,
+        ghjf_share_free: matches!(pb.ghjf_share, GhjfShare::Free),
+        ghjf_time_s: press.ghjf_time_s,
+        hip_min_deg: pb.hip_min_rad.to_degrees(),
+        ip_hip_deg: pb.ip_hip_rad.to_degrees(),
+        ip_shoulder_deg: pb.ip_shoulder_rad.to_degrees(),
+        like: like.map(str::to_string),
+        spans: pb.transcription.spans,
+        time_s: pb.time_s,
+    });
+    s
+}
+
+/// A motion's check as `strength`'s summary.json states it, its times from `t0_s` (the
+/// film's start on the film's clock; 0 for the best press, which starts there).
+pub fn motion_check(a: &Analysis, c: &StrengthCheck, t0_s: f64) -> MotionCheck {
+    let f = |k: usize| &a.frames[k];
+    MotionCheck {
+        first_failure_shoulder_angle_deg: c
+            .first_failure
+            .map(|k| f(k).shoulder_angle_rad.to_degrees()),
+        first_failure_time_from_ip_s: c.first_failure.map(|k| f(k).time_s - t0_s),
+        max_direction: c.max_direction.name().to_string(),
+        max_shoulder_angle_deg: f(c.max_frame).shoulder_angle_rad.to_degrees(),
+        max_time_from_ip_s: f(c.max_frame).time_s - t0_s,
+        max_utilisation: c.max_utilisation,
+    }
 }

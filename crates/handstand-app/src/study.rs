@@ -1,20 +1,21 @@
 //! `handstand study`: the paper's whole study (analysis, smooth simulation, deeper pikes,
 //! Tables 1 and 2, Figures 2-8, findings) on the shipped presses or on your own.
 
-use crate::analyze_cmd::{
-    context, placed, write_outputs, write_outputs_with_bands, AnalysisInputArgs,
-};
+use crate::analyze::AnalysisInputArgs;
 use crate::embedded::PRESSES;
-use crate::failure::{io_failure, Failure};
-use crate::simulate_cmd::write_simulation;
+use crate::error::{io_error, Error, Usage};
+use crate::outputs::{write_outputs, write_outputs_with_bands, write_text};
+use crate::progress::Progress;
+use crate::simulate::write_simulation;
+use crate::source::{folder_names, Source};
+use crate::staging::stage;
 use clap::{Args, Parser};
 use handstand::analysis::AnalysisOptions;
 use handstand::paper::{PaperTable2, TABLE2};
 use handstand::study::{study_press, OptimalError, StrengthLimits, OPTIMAL_RATE_HZ};
 use handstand::uncertainty::{assess, UncertaintyOptions};
-use handstand_io::read::{preprocess, Format, LoadedTrial, ReadOptions};
-use handstand_io::subject_toml::{parse_subject, read_subject};
-use handstand_io::trial_csv::parse_trial_csv;
+use handstand_io::subject_toml::read_subject;
+use handstand_report::findings::Finding;
 use handstand_report::html::RunInfo;
 use handstand_report::StudiedPress;
 use rayon::prelude::*;
@@ -48,7 +49,7 @@ pub struct StudyArgs {
 
     /// Reductions (degrees) of the hip angle at GHJF for the deeper-pike simulations; a
     /// negative one, e.g. -5, is a shallower pike.
-    #[arg(long, value_delimiter = ',', default_value = "5,10", allow_hyphen_values = true, value_parser = crate::simulate_cmd::parse_reduction)]
+    #[arg(long, value_delimiter = ',', default_value = "5,10", allow_hyphen_values = true, value_parser = crate::simulate::parse_reduction)]
     pub hip_reduction: Vec<f64>,
 
     /// Samples per second of the simulations.
@@ -75,19 +76,14 @@ pub struct StudyArgs {
 }
 
 /// A press to study, read and named.
-struct Source {
+struct Press {
     id: String,
     label: String,
-    file: PathBuf,
-    synthetic: bool,
     /// The paper's Table 2 column of the gymnast a built-in example is modeled on.
     paper: Option<PaperTable2>,
-    loaded: LoadedTrial,
-    subject: handstand_io::subject_toml::LoadedSubject,
+    source: Source,
     /// The analysis options of this press: the command's, with its `--press` keys.
     opts: AnalysisOptions,
-    /// The recording, for a press read from video or image frames.
-    video: Option<crate::video::VideoSource>,
 }
 
 /// The name of a press in every table, finding and legend: its subject's `name`, else
@@ -101,35 +97,20 @@ fn press_label(name: Option<&str>, fallback: &str, synthetic: bool) -> String {
     }
 }
 
-/// Reads the shipped presses and the `--press` ones.
-fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
+/// Reads the shipped presses and the `--press` ones, a video's frames reported to `progress`.
+fn presses(args: &StudyArgs, progress: &dyn Progress) -> Result<Vec<Press>, Error> {
     if args.press.is_empty() {
         return PRESSES
             .iter()
             .zip(TABLE2)
             .map(|(p, paper)| {
-                let file = PathBuf::from(format!("examples/{}.csv (built in)", p.id));
-                let opts = ReadOptions {
-                    max_gap_frames: args.input.max_gap,
-                    ..Default::default()
-                };
-                let set = parse_trial_csv(&file, p.trial_csv, Some(1.0), None)?;
-                let loaded = preprocess(&file, Format::Csv, set, &opts)?;
-                let subject = parse_subject(
-                    Path::new(&format!("examples/{}.toml (built in)", p.id)),
-                    p.subject_toml,
-                )?;
                 let n = p.id.trim_start_matches("subject");
-                Ok(Source {
+                Ok(Press {
                     id: p.id.into(),
                     label: press_label(None, &format!("Subject {n}"), true),
-                    file,
-                    synthetic: true,
                     paper: Some(paper),
-                    loaded,
-                    subject,
+                    source: Source::embedded(p, args.input.max_gap)?,
                     opts: args.input.analysis_options(),
-                    video: None,
                 })
             })
             .collect();
@@ -139,32 +120,17 @@ fn sources(args: &StudyArgs) -> Result<Vec<Source>, Failure> {
         .iter()
         .map(|spec| parse_press(spec, &args.input))
         .collect::<Result<Vec<_>, _>>()?;
-    let ids = crate::analyze_cmd::folder_names(
-        &specs.iter().map(|s| s.trial.clone()).collect::<Vec<_>>(),
-    );
+    let ids = folder_names(&specs.iter().map(|s| s.trial.clone()).collect::<Vec<_>>());
     let mut out = Vec::new();
     for (spec, id) in specs.into_iter().zip(ids) {
         let subject = read_subject(&spec.subject)?;
-        let (loaded, video) = crate::input::load_trial_and_video(
-            &spec.trial,
-            &spec.input.formats,
-            spec.input.max_gap,
-            &subject.subject,
-            crate::failure::Spelling::Flags,
-            None,
-            args.quiet,
-        )?;
-        let synthetic = crate::analyze_cmd::declares_synthetic(&spec.trial);
-        out.push(Source {
-            label: press_label(subject.name.as_deref(), &id, synthetic),
+        let source = Source::read(&spec.trial, &spec.input, subject, None, progress)?;
+        out.push(Press {
+            label: press_label(source.subject.name.as_deref(), &id, source.synthetic),
             id,
-            file: spec.trial,
-            synthetic,
             paper: None,
-            loaded,
-            subject,
+            source,
             opts: spec.input.analysis_options(),
-            video,
         });
     }
     Ok(out)
@@ -238,8 +204,14 @@ const SWITCH_KEYS: [&str; 2] = ["calibrate-from-subject", "trust-invalid"];
 
 /// Parses `TRIAL,SUBJECT.toml[,KEY=VALUE...]`: the command's flags `global` with the press's
 /// keys overriding them.
-fn parse_press(spec: &str, global: &AnalysisInputArgs) -> Result<PressSpec, Failure> {
-    let fail = |why: String| Failure(format!("--press '{spec}': {why}"));
+fn parse_press(spec: &str, global: &AnalysisInputArgs) -> Result<PressSpec, Error> {
+    let fail = |why: String| {
+        Error::from(
+            Usage::says("")
+                .option("press")
+                .text(format!(" '{spec}': {why}")),
+        )
+    };
     let mut parts = spec.split(',');
     let (Some(trial), Some(subject)) = (parts.next(), parts.next()) else {
         return Err(fail(
@@ -308,33 +280,38 @@ fn parse_press(spec: &str, global: &AnalysisInputArgs) -> Result<PressSpec, Fail
     })
 }
 
-fn write(path: &Path, text: &str) -> Result<(), Failure> {
-    std::fs::write(path, text).map_err(|e| io_failure(path, "write", e))
+/// What `study` made.
+pub struct StudyOutput {
+    pub studied: Vec<StudiedPress>,
+    pub findings: Vec<Finding>,
+    /// Milliseconds the whole study took, reading to writing.
+    pub elapsed_ms: f64,
 }
 
-pub fn run(args: &StudyArgs) -> Result<(), Failure> {
+pub fn run(args: &StudyArgs, progress: &dyn Progress) -> Result<StudyOutput, Error> {
     let started = Instant::now();
-    let sources = sources(args)?;
+    let presses = presses(args, progress)?;
     // The example capacities (examples/capacity.toml, an estimate stated in the file) for the
     // strength-or-coordination question of presses that did not complete.
     let capacities = handstand_io::capacity_toml::parse_capacities(
         Path::new("examples/capacity.toml (built in)"),
         include_str!("../../../examples/capacity.toml"),
     )?;
-    let studied: Vec<StudiedPress> = sources
+    let studied: Vec<StudiedPress> = presses
         .par_iter()
-        .map(|s| {
+        .map(|p| {
+            let s = &p.source;
             let mut study = study_press(
                 &s.loaded.trial,
                 &s.subject.subject,
-                &s.opts,
+                &p.opts,
                 args.sim_rate,
                 &args.hip_reduction,
-                s.paper.map(|t| t.simulation),
+                p.paper.map(|t| t.simulation),
             )
             .map_err(|e| match e {
-                handstand::study::StudyError::Film(e) => placed(&s.file, &s.loaded, &s.subject, e),
-                other => Failure(format!("{}: {other}", s.file.display())),
+                handstand::study::StudyError::Film(e) => s.placed(e),
+                other => Error::refused(s.file.display(), other),
             })?;
             // A floor press is drawn on the floor and warned about where the legs go below it.
             study.film = study
@@ -365,7 +342,7 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
                     assess(
                         &s.loaded.trial,
                         &s.subject.subject,
-                        &s.opts,
+                        &p.opts,
                         &study.film,
                         &u,
                     )
@@ -384,10 +361,10 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
                 )
             });
             Ok(StudiedPress {
-                id: s.id.clone(),
-                label: s.label.clone(),
+                id: p.id.clone(),
+                label: p.label.clone(),
                 synthetic: s.synthetic,
-                paper: s.paper,
+                paper: p.paper,
                 study,
                 optimal,
                 strength,
@@ -395,18 +372,19 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
                 video,
             })
         })
-        .collect::<Result<_, Failure>>()?;
+        .collect::<Result<_, Error>>()?;
 
-    let staged = crate::staging::stage(&args.out)?;
+    let staged = stage(&args.out)?;
     let out = staged.dir();
     std::fs::create_dir_all(out.join("figures"))
-        .map_err(|e| io_failure(out, "create the output folder", e))?;
-    for (s, p) in sources.iter().zip(&studied) {
+        .map_err(|e| io_error(out, "create the output folder", e))?;
+    for (press, p) in presses.iter().zip(&studied) {
+        let s = &press.source;
         let dir = out.join(&p.id);
         write_outputs_with_bands(
             &dir.join("film"),
             &p.study.film,
-            &context(&s.file, &s.loaded, &s.subject, s.synthetic),
+            &s.context(),
             p.film_bands.as_ref(),
         )?;
         if let Ok(o) = &p.optimal {
@@ -432,17 +410,17 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
     }
     let table1 = handstand_report::tables::table1(&studied);
     let table2 = handstand_report::tables::table2(&studied);
-    write(
+    write_text(
         &out.join("table1.csv"),
         &handstand_report::tables::to_csv(&table1, &studied),
     )?;
-    write(
+    write_text(
         &out.join("table2.csv"),
         &handstand_report::tables::to_csv(&table2, &studied),
     )?;
     let figures = handstand_report::figures::figures(&studied);
     for (name, figure) in &figures {
-        write(&out.join("figures").join(name), &figure.render())?;
+        write_text(&out.join("figures").join(name), &figure.render())?;
     }
     let findings = handstand_report::findings::findings(&studied);
     let run = RunInfo {
@@ -450,48 +428,16 @@ pub fn run(args: &StudyArgs) -> Result<(), Failure> {
         elapsed_ms: started.elapsed().as_secs_f64() * 1000.0,
         options: args.input.analysis_options(),
     };
-    write(
+    write_text(
         &out.join("report.html"),
         &handstand_report::html::report(&studied, &table1, &table2, &findings, &figures, &run),
     )?;
     staged.commit()?;
-
-    if !args.quiet {
-        let synthetic = studied.iter().any(|p| p.synthetic);
-        println!(
-            "handstand study: {} presses{}",
-            studied.len(),
-            if synthetic {
-                " (SYNTHETIC examples generated by the model, not measurements)"
-            } else {
-                ""
-            }
-        );
-        println!(
-            "  {:<26}{:>10}{:>10}{:>12}{:>12}",
-            "press", "time (s)", "% to GHJF", "peak % pl.", "simul peak"
-        );
-        for p in &studied {
-            let (f, s) = (&p.study.film, &p.study.simulation);
-            println!(
-                "  {:<26}{:>10.2}{:>10.0}{:>12.0}{:>12.0}",
-                p.label,
-                f.timing.total_time_s.unwrap_or(f64::NAN),
-                f.timing.pct_ip_to_ghjf.unwrap_or(f64::NAN),
-                f.shoulder_peak().pct_planche,
-                s.shoulder_peak().pct_planche
-            );
-        }
-        println!(
-            "  findings of the paper: {}",
-            handstand_report::findings::headline(&findings)
-        );
-        for f in &findings {
-            println!("    [{}] {} ({})", f.verdict.mark(), f.claim, f.origin);
-        }
-        println!("  wrote {} (report.html, table1.csv, table2.csv, figures/, one folder per press) in {:.0} ms", args.out.display(), started.elapsed().as_secs_f64() * 1000.0);
-    }
-    Ok(())
+    Ok(StudyOutput {
+        studied,
+        findings,
+        elapsed_ms: started.elapsed().as_secs_f64() * 1000.0,
+    })
 }
 
 #[cfg(test)]
@@ -527,10 +473,7 @@ mod tests {
         );
         assert_eq!(f.hampel, Some((5, 3.0)));
         assert_eq!(p.input.max_gap, 2);
-        assert!(matches!(
-            p.input.facing,
-            crate::analyze_cmd::FacingArg::MinusX
-        ));
+        assert!(matches!(p.input.facing, crate::analyze::FacingArg::MinusX));
         // What the press does not give is the command's.
         assert_eq!(f.fps, Some(30.0));
         assert_eq!(p.input.cutoff, handstand::analysis::CutoffChoice::Hz(4.0));
@@ -562,7 +505,7 @@ mod tests {
             ("a.csv,a.toml,units=cm,units=mm", "key 'units' given twice"),
             ("a.csv,a.toml,cm", "'cm' is not KEY=VALUE"),
         ] {
-            let e = parse_press(spec, &g).unwrap_err().0;
+            let e = parse_press(spec, &g).unwrap_err().to_string();
             assert!(e.contains(want), "{spec}: {e}");
         }
     }

@@ -1,7 +1,8 @@
 //! The command line's options for reading trials, mapped onto `handstand_io::read_trial`
 //! (which does all the reading and preprocessing, the same for every format).
 
-use crate::failure::{Failure, Spelling};
+use crate::error::{Error, Usage};
+use crate::progress::{Progress, Silent};
 use crate::video::{is_video_input, video_keypoints, VideoArgs, VideoSource, OVERLAY_DIR};
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
@@ -235,12 +236,7 @@ fn parse_image_size(s: &str) -> Result<(f64, f64), String> {
 }
 
 impl InputArgs {
-    fn calibration(
-        &self,
-        file: &Path,
-        subject: &Subject,
-        spelling: Spelling,
-    ) -> Result<Calibration, Failure> {
+    fn calibration(&self, file: &Path, subject: &Subject) -> Result<Calibration, Error> {
         let chosen = [
             self.scale.is_some(),
             self.calibrate.is_some(),
@@ -250,11 +246,13 @@ impl InputArgs {
         .filter(|b| **b)
         .count();
         if chosen > 1 {
-            let [scale, calibrate, from_subject] =
-                ["scale", "calibrate", "calibrate-from-subject"].map(|f| spelling.option(f));
-            return Err(Failure(format!(
-                "give only one of {scale}, {calibrate} and {from_subject}"
-            )));
+            return Err(Usage::says("give only one of ")
+                .option("scale")
+                .text(", ")
+                .option("calibrate")
+                .text(" and ")
+                .option("calibrate-from-subject")
+                .into());
         }
         Ok(if let Some(s) = self.scale {
             Calibration::Scale(s)
@@ -268,11 +266,9 @@ impl InputArgs {
             let mut total = 0.0;
             for (o, key) in subject.overrides.iter().zip(["arms", "trunk", "legs"]) {
                 total += o.length_m.ok_or_else(|| {
-                    Failure(format!(
-                        "{}: {} needs the subject's {key}.length_m",
-                        file.display(),
-                        spelling.option("calibrate-from-subject")
-                    ))
+                    Usage::says(format!("{}: ", file.display()))
+                        .option("calibrate-from-subject")
+                        .text(format!(" needs the subject's {key}.length_m"))
                 })?;
             }
             Calibration::TotalLength(total)
@@ -281,14 +277,13 @@ impl InputArgs {
         })
     }
 
-    /// The reader's options for `file`; `spelling` names the options in errors.
+    /// The reader's options for `file`.
     fn read_options(
         &self,
         file: &Path,
         subject: &Subject,
         max_gap: usize,
-        spelling: Spelling,
-    ) -> Result<ReadOptions, Failure> {
+    ) -> Result<ReadOptions, Error> {
         Ok(ReadOptions {
             format: match self.format {
                 Format::Auto => None,
@@ -318,7 +313,7 @@ impl InputArgs {
                 PlaneArg::Xz => Plane::Xz,
                 PlaneArg::Yz => Plane::Yz,
             }),
-            calibration: self.calibration(file, subject, spelling)?,
+            calibration: self.calibration(file, subject)?,
             trust_invalid: self.trust_invalid,
             min_confidence: self.min_confidence,
             person: self.person,
@@ -335,31 +330,19 @@ impl InputArgs {
     }
 }
 
-/// Reads a trial in any supported format.
+/// Reads a trial in any supported format (not a video: `load_trial_and_video`).
 pub fn load_trial(
     path: &Path,
     args: &InputArgs,
     max_gap: usize,
     subject: &Subject,
-) -> Result<LoadedTrial, Failure> {
-    load_trial_spelled(path, args, max_gap, subject, Spelling::Flags)
+) -> Result<LoadedTrial, Error> {
+    load_trial_and_video(path, args, max_gap, subject, None, &Silent).map(|(l, _)| l)
 }
 
-/// `load_trial`, its hints naming the options as `spelling` does (the Python package's
-/// keywords).
-pub fn load_trial_spelled(
-    path: &Path,
-    args: &InputArgs,
-    max_gap: usize,
-    subject: &Subject,
-    spelling: Spelling,
-) -> Result<LoadedTrial, Failure> {
-    load_trial_and_video(path, args, max_gap, subject, spelling, None, false).map(|(l, _)| l)
-}
-
-/// `load_trial_spelled`; a video or a folder of image frames becomes keypoints first
-/// (docs/VIDEO.md), written with the overlay pictures into `keypoints_dir` if given, with a
-/// progress bar unless `quiet`. A video without a calibration is calibrated from the
+/// `load_trial`; a video or a folder of image frames becomes keypoints first
+/// (docs/VIDEO.md), written with the overlay pictures into `keypoints_dir` if given, its
+/// frames reported to `progress`. A video without a calibration is calibrated from the
 /// subject's link lengths. Returns with the trial where it came from when it was a video or
 /// image frames (to picture its frames later).
 pub fn load_trial_and_video(
@@ -367,34 +350,36 @@ pub fn load_trial_and_video(
     args: &InputArgs,
     max_gap: usize,
     subject: &Subject,
-    spelling: Spelling,
     keypoints_dir: Option<&Path>,
-    quiet: bool,
-) -> Result<(LoadedTrial, Option<VideoSource>), Failure> {
+    progress: &dyn Progress,
+) -> Result<(LoadedTrial, Option<VideoSource>), Error> {
     let video = args.format == Format::Auto && is_video_input(path);
     if !video {
         if args.video.model.is_some() || args.video.overlay_every.is_some() {
-            return Err(Failure(format!(
-                "{}: a landmark model and overlay pictures are for video input (drop {} and {})",
-                path.display(),
-                spelling.option("model"),
-                spelling.option("overlay-every")
-            )));
+            return Err(Usage::says(format!(
+                "{}: a landmark model and overlay pictures are for video input (drop ",
+                path.display()
+            ))
+            .option("model")
+            .text(" and ")
+            .option("overlay-every")
+            .text(")")
+            .into());
         }
-        return read_trial(path, &args.read_options(path, subject, max_gap, spelling)?)
-            .map(|loaded| (loaded, None))
-            .map_err(|e| Failure::from_input(e, spelling));
+        return Ok((
+            read_trial(path, &args.read_options(path, subject, max_gap)?)?,
+            None,
+        ));
     }
-    let mut options = args.read_options(path, subject, max_gap, spelling)?;
+    let mut options = args.read_options(path, subject, max_gap)?;
     if matches!(options.calibration, Calibration::FileUnits) && args.units.is_none() {
         let lengths: Option<Vec<f64>> = subject.overrides.iter().map(|o| o.length_m).collect();
         options.calibration = Calibration::TotalLength(lengths.map(|l| l.iter().sum()).ok_or_else(|| {
-            Failure(format!(
-                "{}: the keypoints of a video are in pixels: give {} (metres per pixel), {} X1,Y1,X2,Y2,METRES, or the subject's arms, trunk and legs length_m (a video is then calibrated from the subject)",
-                path.display(),
-                spelling.option("scale"),
-                spelling.option("calibrate")
-            ))
+            Usage::says(format!("{}: the keypoints of a video are in pixels: give ", path.display()))
+                .option("scale")
+                .text(" (metres per pixel), ")
+                .option("calibrate")
+                .text(" X1,Y1,X2,Y2,METRES, or the subject's arms, trunk and legs length_m (a video is then calibrated from the subject)")
         })?);
     }
     let kp = video_keypoints(
@@ -403,7 +388,7 @@ pub fn load_trial_and_video(
         &args.video,
         args.min_confidence.unwrap_or(DEFAULT_MIN_CONFIDENCE),
         keypoints_dir.map(|d| d.join(OVERLAY_DIR)).as_deref(),
-        quiet,
+        progress,
     )?;
     if let Some(dir) = keypoints_dir {
         kp.write(dir)?;
@@ -419,7 +404,7 @@ pub fn load_trial_and_video(
                 e.frame.unwrap_or(0)
             );
         }
-        Failure::from_input(e, spelling)
+        Error::Input(e)
     })?;
     loaded.notes.splice(0..0, kp.describe());
     Ok((loaded, Some(kp.source(args.fps))))

@@ -6,7 +6,7 @@
 //! nothing else the folder holds: a user's own files, even inside a folder an output shares,
 //! stay.
 
-use crate::failure::{io_failure, Failure};
+use crate::error::{io_error, Error};
 use std::path::{Path, PathBuf};
 
 /// The list, in the output folder, of the entries the last run wrote there.
@@ -20,7 +20,7 @@ pub struct Staged {
 }
 
 /// Starts a run whose outputs go to `target`.
-pub fn stage(target: &Path) -> Result<Staged, Failure> {
+pub fn stage(target: &Path) -> Result<Staged, Error> {
     let name = target
         .file_name()
         .map_or_else(|| "out".into(), |n| n.to_string_lossy().to_string());
@@ -28,13 +28,13 @@ pub fn stage(target: &Path) -> Result<Staged, Failure> {
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).map_err(|e| io_failure(parent, "create the folder", e))?;
+    std::fs::create_dir_all(parent).map_err(|e| io_error(parent, "create the folder", e))?;
     let staging = parent.join(format!(".{name}.handstand-staging-{}", std::process::id()));
     if staging.exists() {
-        std::fs::remove_dir_all(&staging).map_err(|e| io_failure(&staging, "remove", e))?;
+        std::fs::remove_dir_all(&staging).map_err(|e| io_error(&staging, "remove", e))?;
     }
     std::fs::create_dir_all(&staging)
-        .map_err(|e| io_failure(&staging, "create the staging folder", e))?;
+        .map_err(|e| io_error(&staging, "create the staging folder", e))?;
     Ok(Staged {
         target: target.to_path_buf(),
         staging,
@@ -42,26 +42,26 @@ pub fn stage(target: &Path) -> Result<Staged, Failure> {
     })
 }
 
-fn remove(path: &Path) -> Result<(), Failure> {
+fn remove(path: &Path) -> Result<(), Error> {
     let result = if path.is_dir() {
         std::fs::remove_dir_all(path)
     } else {
         std::fs::remove_file(path)
     };
     match result {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io_failure(path, "remove", e)),
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io_error(path, "remove", e)),
         _ => Ok(()),
     }
 }
 
 /// Every file below `dir`, as paths relative to it with `/` separators, sorted.
-fn files_below(dir: &Path) -> Result<Vec<String>, Failure> {
+fn files_below(dir: &Path) -> Result<Vec<String>, Error> {
     let mut out = Vec::new();
     let mut pending = vec![PathBuf::new()];
     while let Some(rel) = pending.pop() {
         let here = dir.join(&rel);
-        for entry in std::fs::read_dir(&here).map_err(|e| io_failure(&here, "read", e))? {
-            let entry = entry.map_err(|e| io_failure(&here, "read", e))?;
+        for entry in std::fs::read_dir(&here).map_err(|e| io_error(&here, "read", e))? {
+            let entry = entry.map_err(|e| io_error(&here, "read", e))?;
             let path = rel.join(entry.file_name());
             if entry.path().is_dir() {
                 pending.push(path);
@@ -90,10 +90,10 @@ impl Staged {
 
     /// Moves the run's outputs into the output folder, removing the files the last run
     /// wrote that this one did not, and nothing else.
-    pub fn commit(mut self) -> Result<(), Failure> {
+    pub fn commit(mut self) -> Result<(), Error> {
         let target = self.target.clone();
         std::fs::create_dir_all(&target)
-            .map_err(|e| io_failure(&target, "create the output folder", e))?;
+            .map_err(|e| io_error(&target, "create the output folder", e))?;
         let manifest = target.join(MANIFEST);
         let previous = std::fs::read_to_string(&manifest).unwrap_or_default();
         let written = files_below(&self.staging)?;
@@ -115,14 +115,14 @@ impl Staged {
             let (from, to) = (self.staging.join(rel), target.join(rel));
             if let Some(parent) = to.parent() {
                 std::fs::create_dir_all(parent)
-                    .map_err(|e| io_failure(parent, "create the folder", e))?;
+                    .map_err(|e| io_error(parent, "create the folder", e))?;
             }
-            std::fs::rename(&from, &to).map_err(|e| io_failure(&to, "move into place", e))?;
+            std::fs::rename(&from, &to).map_err(|e| io_error(&to, "move into place", e))?;
         }
         std::fs::write(&manifest, written.join("\n") + "\n")
-            .map_err(|e| io_failure(&manifest, "write", e))?;
+            .map_err(|e| io_error(&manifest, "write", e))?;
         self.committed = true;
-        std::fs::remove_dir_all(&self.staging).map_err(|e| io_failure(&self.staging, "remove", e))
+        std::fs::remove_dir_all(&self.staging).map_err(|e| io_error(&self.staging, "remove", e))
     }
 }
 

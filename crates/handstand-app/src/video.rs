@@ -2,7 +2,9 @@
 //! (BlazePose, `handstand-video`), which the one way in reads as a MediaPipe trial in
 //! pixels. `handstand keypoints` stops at the keypoints.
 
-use crate::failure::{io_failure, Failure};
+use crate::error::{io_error, Error};
+use crate::outputs::write_summary;
+use crate::progress::{Progress, Steps};
 use crate::staging::stage;
 use clap::{Args, ValueEnum};
 use handstand_io::formats::keypoints::{choose_side, pixel_keypoints_set, SideChoice};
@@ -98,7 +100,7 @@ impl VideoKeypoints {
     }
 
     /// Writes keypoints.csv and keypoints.json into `dir` (the overlay is already there).
-    pub fn write(&self, dir: &Path) -> Result<(), Failure> {
+    pub fn write(&self, dir: &Path) -> Result<(), Error> {
         let csv = dir.join(KEYPOINTS_CSV);
         let header = [
             format!(
@@ -109,8 +111,8 @@ impl VideoKeypoints {
             "read back with: handstand analyze keypoints.csv --subject S.toml --out DIR --calibrate-from-subject (or --scale M_PER_PX)".to_string(),
         ];
         std::fs::write(&csv, keypoints_csv(&self.extraction.frames, &header))
-            .map_err(|e| io_failure(&csv, "write", e))?;
-        crate::analyze_cmd::write_summary(&dir.join(KEYPOINTS_JSON), &self.summary)
+            .map_err(|e| io_error(&csv, "write", e))?;
+        write_summary(&dir.join(KEYPOINTS_JSON), &self.summary)
     }
 
     /// The summary's lines for a person.
@@ -185,17 +187,17 @@ pub fn film_pictures(
     source: &VideoSource,
     film: &handstand::analysis::Analysis,
     metres_per_px: f64,
-) -> Result<handstand_report::FilmPictures, Failure> {
+) -> Result<handstand_report::FilmPictures, Error> {
     let phases = film.press_phases().ok_or_else(|| {
-        Failure(format!(
-            "{}: the film has no whole press to picture",
-            source.path.display()
-        ))
+        Error::refused(
+            source.path.display(),
+            "the film has no whole press to picture",
+        )
     })?;
     let (from_s, to_s) = (film.frames[phases.ip].time_s, film.frames[phases.fp].time_s);
     let (k, wanted) = every_kth(&source.times_s, from_s, to_s, MAX_STILLS);
     let pictures = stills(&source.path, source.fps, &wanted)
-        .map_err(|e| Failure(e.to_string()))?
+        .map_err(video_error)?
         .into_iter()
         .map(|s| handstand_report::FilmPicture {
             time_s: s.time_s,
@@ -215,8 +217,16 @@ pub fn film_pictures(
     })
 }
 
+/// A video's error: its message names the file.
+fn video_error(e: handstand_video::VideoError) -> Error {
+    Error::Refused {
+        place: String::new(),
+        reason: e.to_string(),
+    }
+}
+
 /// Finds the keypoints of the video or image folder `path` (`fps` for a folder), with
-/// overlay pictures in `overlay_dir` if given and a progress bar unless `quiet`; refuses a
+/// overlay pictures in `overlay_dir` if given, its frames reported to `progress`; refuses a
 /// recording that is too short, has nobody, or a person too small (`Extraction::check`).
 /// Landmarks count as seen from `min_confidence` (visibility).
 pub fn video_keypoints(
@@ -225,10 +235,10 @@ pub fn video_keypoints(
     video: &VideoArgs,
     min_confidence: f64,
     overlay_dir: Option<&Path>,
-    quiet: bool,
-) -> Result<VideoKeypoints, Failure> {
+    progress: &dyn Progress,
+) -> Result<VideoKeypoints, Error> {
     let started = Instant::now();
-    let fail = |e: handstand_video::VideoError| Failure(e.to_string());
+    let fail = video_error;
     let mut frames = Frames::open(path, fps).map_err(fail)?;
     frames.prime().map_err(fail)?;
     let (model, name) = match video.model.unwrap_or(ModelArg::Full) {
@@ -237,7 +247,7 @@ pub fn video_keypoints(
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let models = PoseModels::load_with_threads(model, threads)
-        .map_err(|e| Failure(format!("{}: {e}", path.display())))?;
+        .map_err(|e| Error::refused(path.display(), e))?;
     let load_s = started.elapsed().as_secs_f64();
     let mut tracker = Tracker::new(&models, TrackerOptions::default());
     let overlay = overlay_dir.map(|dir| OverlayOptions {
@@ -247,30 +257,15 @@ pub fn video_keypoints(
             .map_or(OverlayFrames::Spaced, |n| OverlayFrames::Every(n as usize)),
         min_confidence,
     });
-    let bar = if quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(frames.len_hint().unwrap_or(0) as u64)
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} frames {per_sec} {elapsed} (eta {eta})",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    progress.begin(Steps::Frames, frames.len_hint().unwrap_or(0) as u64);
     let extraction = extract(
         path,
         &mut frames,
         &mut tracker,
         overlay.as_ref(),
-        &mut |done| {
-            if bar.length().is_some_and(|l| done as u64 > l) {
-                bar.set_length(done as u64);
-            }
-            bar.set_position(done as u64);
-        },
+        &mut |done| progress.reached(done as u64),
     );
-    bar.finish_and_clear();
+    progress.end();
     let extraction = extraction.map_err(fail)?;
     extraction.check(min_confidence).map_err(fail)?;
     let side = choose_side(&extraction.landmark_frames(), min_confidence);
@@ -349,35 +344,32 @@ pub struct KeypointsArgs {
     pub quiet: bool,
 }
 
+/// What `keypoints` made: the keypoints, written to the output folder.
+pub struct KeypointsOutput {
+    pub keypoints: VideoKeypoints,
+}
+
 /// `handstand keypoints`: only the keypoints, all or nothing.
-pub fn run_keypoints(args: &KeypointsArgs) -> Result<(), Failure> {
+pub fn run_keypoints(
+    args: &KeypointsArgs,
+    progress: &dyn Progress,
+) -> Result<KeypointsOutput, Error> {
     if !is_video_input(&args.input) {
-        return Err(Failure(format!(
-            "{}: not a video file or a folder of PNG/JPEG frames",
-            args.input.display()
-        )));
+        return Err(Error::refused(
+            args.input.display(),
+            "not a video file or a folder of PNG/JPEG frames",
+        ));
     }
     let staged = stage(&args.out)?;
-    let kp = video_keypoints(
+    let keypoints = video_keypoints(
         &args.input,
         args.fps,
         &args.video,
         DEFAULT_MIN_CONFIDENCE,
         Some(&staged.dir().join(OVERLAY_DIR)),
-        args.quiet,
+        progress,
     )?;
-    kp.write(staged.dir())?;
+    keypoints.write(staged.dir())?;
     staged.commit()?;
-    if !args.quiet {
-        for line in kp.describe() {
-            println!("{line}");
-        }
-        println!(
-            "wrote {}, {} and {}/",
-            args.out.join(KEYPOINTS_CSV).display(),
-            args.out.join(KEYPOINTS_JSON).display(),
-            args.out.join(OVERLAY_DIR).display()
-        );
-    }
-    Ok(())
+    Ok(KeypointsOutput { keypoints })
 }
