@@ -34,6 +34,7 @@ use handstand::analysis::{Trial, COORDINATE_NAMES};
 use handstand::clock::{regularize, resample_uniform, Clock};
 use handstand::gaps::{fill_gaps, GapError, DEFAULT_MAX_GAP_FRAMES};
 use handstand::plausibility::check_link_lengths;
+use handstand::statistics::{median, upper_median};
 use std::path::Path;
 
 /// Where a frame came from in its file: a text line, or a frame of a binary or multi-file
@@ -557,9 +558,8 @@ pub fn preprocess(
             ),
         )));
     }
-    let mut steps: Vec<f64> = set.time_s.windows(2).map(|w| w[1] - w[0]).collect();
-    steps.sort_by(f64::total_cmp);
-    let median_step = steps[steps.len() / 2];
+    let steps: Vec<f64> = set.time_s.windows(2).map(|w| w[1] - w[0]).collect();
+    let median_step = upper_median(steps).unwrap_or(f64::NAN);
     if median_step > SLOWEST_STEP_S {
         return Err(InputError::new(
             path,
@@ -713,17 +713,18 @@ pub fn preprocess(
     })
 }
 
-/// The median over the frames of each link's digitized length: arms, trunk, legs.
+/// The median over the frames of each link's digitized length (`statistics::median`, as
+/// the analysis takes it): arms, trunk, legs.
 pub fn median_link_lengths(trial: &Trial) -> [f64; 3] {
     [0, 1, 2].map(|i| {
-        let mut v: Vec<f64> = trial
-            .postures
-            .iter()
-            .map(|p| p.link_lengths()[i])
-            .filter(|l| l.is_finite())
-            .collect();
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+        median(
+            trial
+                .postures
+                .iter()
+                .map(|p| p.link_lengths()[i])
+                .filter(|l| l.is_finite())
+                .collect(),
+        )
     })
 }
 

@@ -14,6 +14,7 @@ use crate::plausibility::{
 };
 use crate::posture::{hip_angle, shift_into, shoulder_angle, Posture, JOINT_NAMES};
 use crate::segments::{BodyModel, LinkId, SegmentError, Subject};
+use crate::statistics::median;
 use crate::vec2::Vec2;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt;
@@ -404,16 +405,6 @@ fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
         }
     }
     Ok(())
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 /// Frames whose link length departs from the median by more than this fraction, or jumps by

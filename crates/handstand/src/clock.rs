@@ -10,6 +10,8 @@
 //! interpolates the coordinates onto a uniform clock with a natural cubic spline, so that the
 //! filter (which assumes uniform sampling) and the derivatives see a uniform grid.
 
+use crate::statistics::upper_median;
+
 /// The nominal frame rates that are not whole numbers: the NTSC video rates 24, 30, 60 and
 /// 120 x 1000/1001 frames/s. A fitted rate within `NOMINAL_RATE_TOLERANCE` of one of these,
 /// or of a whole number (every other camera and motion-capture rate), is taken to be it.
@@ -80,11 +82,6 @@ impl Clock {
     }
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 /// The coarsest decimal quantum (1 s, 0.1 s, ... 1 ns) of which every time is a multiple.
 pub fn decimal_quantum(time_s: &[f64]) -> Option<f64> {
     (0..=9).map(|m| 10f64.powi(-m)).find(|&q| {
@@ -144,7 +141,7 @@ pub fn regularize(time_s: &[f64]) -> Clock {
     // steps of 4 and 5 ms at 240 frames/s, whose median is 4, and of 10 and 20 ms at 60
     // frames/s written to 0.01 s, whose median is 20), leaving out dropped frames (steps of
     // 2 h or more, at least 1.67 times the median).
-    let median_step = median(steps.clone());
+    let median_step = upper_median(steps.clone()).unwrap_or(f64::NAN);
     let near: Vec<f64> = steps
         .iter()
         .copied()

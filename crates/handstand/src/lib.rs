@@ -41,6 +41,7 @@ pub mod plausibility;
 pub mod posture;
 pub mod profiles;
 pub mod segments;
+pub mod statistics;
 pub mod strength;
 pub mod study;
 pub mod synthesis;

@@ -24,6 +24,7 @@ use crate::analysis::{analyze, Analysis, AnalysisOptions, CutoffChoice, CutoffUs
 use crate::filter::{zero_lag_low_pass, FilterError};
 use crate::posture::Posture;
 use crate::segments::{de_leva_male, dempster, LinkFractions, SegmentTable, Subject};
+use crate::statistics::median;
 use crate::vec2::Vec2;
 use rayon::prelude::*;
 
@@ -285,15 +286,6 @@ pub fn estimate_noise_m(
 /// Robust SD (1.4826 x the median absolute deviation) of each link's digitized length over
 /// the frames, m.
 pub fn length_spread_m(trial: &Trial) -> [f64; 3] {
-    let median = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        let n = v.len();
-        if n % 2 == 1 {
-            v[n / 2]
-        } else {
-            0.5 * (v[n / 2 - 1] + v[n / 2])
-        }
-    };
     [0, 1, 2].map(|i| {
         let l: Vec<f64> = trial.postures.iter().map(|p| p.link_lengths()[i]).collect();
         let m = median(l.clone());

@@ -8,6 +8,7 @@ use crate::error::Hint;
 use crate::read::Location;
 use handstand::analysis::Trial;
 use handstand::posture::Posture;
+use handstand::statistics::upper_median;
 use handstand::vec2::Vec2;
 
 /// Named points over time from any reader. Coordinates are in the file's units; missing
@@ -764,14 +765,10 @@ fn spread(v: impl Iterator<Item = f64>) -> f64 {
     }
 }
 
+/// The upper median of the finite values; NaN when there are none.
 fn median(mut v: Vec<f64>) -> f64 {
     v.retain(|x| x.is_finite());
-    v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v[v.len() / 2]
-    }
+    upper_median(v).unwrap_or(f64::NAN)
 }
 
 /// Builds the trial: the chosen markers (averaged for `Side::Mean`), projected on the plane,

@@ -113,11 +113,8 @@ pub struct NoSuchPerson {
     pub people: usize,
 }
 
-/// The upper median (no averaging, so the value is one of the samples); None when empty.
-fn median(mut v: Vec<f64>) -> Option<f64> {
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied()
-}
+// The upper median (no averaging, so the value is one of the samples); None when empty.
+use handstand::statistics::upper_median as median;
 
 fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
