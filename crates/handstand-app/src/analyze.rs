@@ -304,9 +304,15 @@ pub enum AnalyzeOutput {
     One {
         analysis: Analysis,
         summary: Summary,
+        /// The files written, relative to the output folder (`staging::Staged::commit`).
+        files: Vec<String>,
     },
     /// Several, each in its folder, listed in trials.csv (`table`, in the output folder).
-    Batch { trials: usize, table: PathBuf },
+    Batch {
+        trials: usize,
+        table: PathBuf,
+        files: Vec<String>,
+    },
 }
 
 pub fn run(args: &AnalyzeArgs, progress: &dyn Progress) -> Result<AnalyzeOutput, Error> {
@@ -314,8 +320,12 @@ pub fn run(args: &AnalyzeArgs, progress: &dyn Progress) -> Result<AnalyzeOutput,
     let staged = stage(&args.out)?;
     if trials.len() == 1 {
         let (analysis, summary) = analyze_one(&trials[0], args, staged.dir(), false, progress)?;
-        staged.commit()?;
-        return Ok(AnalyzeOutput::One { analysis, summary });
+        let files = staged.commit()?;
+        return Ok(AnalyzeOutput::One {
+            analysis,
+            summary,
+            files,
+        });
     }
     let names = folder_names(&trials);
     progress.begin(Steps::Trials, trials.len() as u64);
@@ -364,7 +374,7 @@ pub fn run(args: &AnalyzeArgs, progress: &dyn Progress) -> Result<AnalyzeOutput,
             .collect::<Vec<_>>(),
     );
     write_text(&staged.dir().join(TRIALS_TABLE), &table)?;
-    staged.commit()?;
+    let files = staged.commit()?;
     let total = trials.len();
     let failures: Vec<Error> = results.into_iter().filter_map(Result::err).collect();
     if !failures.is_empty() {
@@ -377,6 +387,7 @@ pub fn run(args: &AnalyzeArgs, progress: &dyn Progress) -> Result<AnalyzeOutput,
     Ok(AnalyzeOutput::Batch {
         trials: total,
         table: args.out.join(TRIALS_TABLE),
+        files,
     })
 }
 

@@ -4,6 +4,7 @@
 use crate::error::{Error, Usage};
 use crate::progress::{Progress, Silent};
 use crate::video::{is_video_input, video_keypoints, VideoArgs, VideoSource, OVERLAY_DIR};
+use clap::builder::PossibleValue;
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
 use handstand_io::formats::keypoints::Person;
@@ -12,23 +13,32 @@ use handstand_io::read::{read_trial, Format as FileFormat, LoadedTrial, ReadOpti
 use handstand_io::read::{read_video_keypoints, DEFAULT_MIN_CONFIDENCE};
 use handstand_io::Unit;
 use std::path::Path;
+use std::sync::LazyLock;
 
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Format {
-    /// Decide from the extension and the content.
-    Auto,
-    /// handstand's own CSV (time, wrist_x, wrist_y, ...).
-    Csv,
-    /// OpenSim TRC, as OpenSim, Sports2D and Pose2Sim write it.
-    Trc,
-    /// C3D motion capture.
-    C3d,
-    /// A folder of OpenPose JSON files, one per frame.
-    Openpose,
-    /// MediaPipe Pose landmarks, CSV or JSON.
-    Mediapipe,
-    /// Kinovea trajectory export (CSV).
-    Kinovea,
+/// `--format`: decided from the extension and the content (`auto`), or one of the reader's
+/// formats, whose names and descriptions are the reader's own (`handstand_io::read::Format`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FormatArg(pub Option<FileFormat>);
+
+/// `auto`, then every format the reader knows.
+static FORMAT_ARGS: LazyLock<Vec<FormatArg>> = LazyLock::new(|| {
+    std::iter::once(None)
+        .chain(FileFormat::ALL.map(Some))
+        .map(FormatArg)
+        .collect()
+});
+
+impl ValueEnum for FormatArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        &FORMAT_ARGS
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(match self.0 {
+            None => PossibleValue::new("auto").help("Decide from the extension and the content."),
+            Some(f) => PossibleValue::new(f.key()).help(f.describe()),
+        })
+    }
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,8 +69,8 @@ pub enum PlaneArg {
 #[derive(Args, Debug, Clone)]
 pub struct InputArgs {
     /// Input format.
-    #[arg(long, value_enum, default_value_t = Format::Auto)]
-    pub format: Format,
+    #[arg(long, value_enum, default_value_t = FormatArg(None))]
+    pub format: FormatArg,
 
     /// Unit of the coordinates: handstand CSV defaults to m; for TRC and C3D it overrides the
     /// file's; px declares pixels, which need --scale, --calibrate or --calibrate-from-subject.
@@ -285,15 +295,7 @@ impl InputArgs {
         max_gap: usize,
     ) -> Result<ReadOptions, Error> {
         Ok(ReadOptions {
-            format: match self.format {
-                Format::Auto => None,
-                Format::Csv => Some(FileFormat::Csv),
-                Format::Trc => Some(FileFormat::Trc),
-                Format::C3d => Some(FileFormat::C3d),
-                Format::Openpose => Some(FileFormat::Openpose),
-                Format::Mediapipe => Some(FileFormat::Mediapipe),
-                Format::Kinovea => Some(FileFormat::Kinovea),
-            },
+            format: self.format.0,
             units: self.units.map(|u| match u {
                 UnitArg::M => Unit::Metres,
                 UnitArg::Cm => Unit::Centimetres,
@@ -353,7 +355,7 @@ pub fn load_trial_and_video(
     keypoints_dir: Option<&Path>,
     progress: &dyn Progress,
 ) -> Result<(LoadedTrial, Option<VideoSource>), Error> {
-    let video = args.format == Format::Auto && is_video_input(path);
+    let video = args.format.0.is_none() && is_video_input(path);
     if !video {
         if args.video.model.is_some() || args.video.overlay_every.is_some() {
             return Err(Usage::says(format!(

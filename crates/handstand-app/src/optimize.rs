@@ -193,6 +193,8 @@ fn problem(
 
 /// What `optimize` made.
 pub struct OptimizeOutput {
+    /// The files written, relative to the output folder (`staging::Staged::commit`).
+    pub files: Vec<String>,
     pub problem: PressProblem,
     pub press: OptimalPress,
     /// The optimal motion, analysed as a film.
@@ -247,8 +249,9 @@ pub fn run(args: &OptimizeArgs) -> Result<OptimizeOutput, Error> {
         args.like.as_deref(),
         &[],
     )?;
-    staged.commit()?;
+    let files = staged.commit()?;
     Ok(OptimizeOutput {
+        files,
         problem: pb,
         press,
         analysis,

@@ -165,6 +165,8 @@ pub fn lengths_from_subject(
 
 /// What `simulate` made.
 pub struct SimulateOutput {
+    /// The files written, relative to the output folder (`staging::Staged::commit`).
+    pub files: Vec<String>,
     /// "simulation of <plan or trial>".
     pub label: String,
     pub simulation: Analysis,
@@ -254,8 +256,9 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateOutput, Error> {
     if !figures.is_empty() {
         write_figures(out, &figures)?;
     }
-    staged.commit()?;
+    let files = staged.commit()?;
     Ok(SimulateOutput {
+        files,
         label,
         simulation: sim,
         film: film.map(|(a, _)| a),

@@ -89,8 +89,9 @@ impl Staged {
     }
 
     /// Moves the run's outputs into the output folder, removing the files the last run
-    /// wrote that this one did not, and nothing else.
-    pub fn commit(mut self) -> Result<(), Error> {
+    /// wrote that this one did not, and nothing else; returns the files written, relative
+    /// to the output folder with `/` separators, sorted.
+    pub fn commit(mut self) -> Result<Vec<String>, Error> {
         let target = self.target.clone();
         std::fs::create_dir_all(&target)
             .map_err(|e| io_error(&target, "create the output folder", e))?;
@@ -122,7 +123,8 @@ impl Staged {
         std::fs::write(&manifest, written.join("\n") + "\n")
             .map_err(|e| io_error(&manifest, "write", e))?;
         self.committed = true;
-        std::fs::remove_dir_all(&self.staging).map_err(|e| io_error(&self.staging, "remove", e))
+        std::fs::remove_dir_all(&self.staging).map_err(|e| io_error(&self.staging, "remove", e))?;
+        Ok(written)
     }
 }
 
@@ -149,7 +151,7 @@ mod tests {
         let run = stage(&out).unwrap();
         std::fs::write(run.dir().join("a.csv"), "1").unwrap();
         std::fs::write(run.dir().join("angles.sto"), "1").unwrap();
-        run.commit().unwrap();
+        assert_eq!(run.commit().unwrap(), ["a.csv", "angles.sto"]);
         assert_eq!(std::fs::read_to_string(out.join("a.csv")).unwrap(), "1");
         let run = stage(&out).unwrap();
         std::fs::write(run.dir().join("a.csv"), "2").unwrap();

@@ -76,6 +76,8 @@ pub struct StrengthArgs {
 
 /// What `strength` made.
 pub struct StrengthOutput {
+    /// The files written, relative to the output folder (`staging::Staged::commit`).
+    pub files: Vec<String>,
     pub film: Analysis,
     pub answers: StrengthAnswers,
     pub summary: StrengthSummary,
@@ -151,8 +153,9 @@ pub fn run(args: &StrengthArgs) -> Result<StrengthOutput, Error> {
         verdict: answers.verdict.name().to_string(),
     };
     write_summary(&dir.join("summary.json"), &summary)?;
-    staged.commit()?;
+    let files = staged.commit()?;
     Ok(StrengthOutput {
+        files,
         film,
         answers,
         summary,

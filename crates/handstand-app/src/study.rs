@@ -282,6 +282,8 @@ fn parse_press(spec: &str, global: &AnalysisInputArgs) -> Result<PressSpec, Erro
 
 /// What `study` made.
 pub struct StudyOutput {
+    /// The files written, relative to the output folder (`staging::Staged::commit`).
+    pub files: Vec<String>,
     pub studied: Vec<StudiedPress>,
     pub findings: Vec<Finding>,
     /// Milliseconds the whole study took, reading to writing.
@@ -432,8 +434,9 @@ pub fn run(args: &StudyArgs, progress: &dyn Progress) -> Result<StudyOutput, Err
         &out.join("report.html"),
         &handstand_report::html::report(&studied, &table1, &table2, &findings, &figures, &run),
     )?;
-    staged.commit()?;
+    let files = staged.commit()?;
     Ok(StudyOutput {
+        files,
         studied,
         findings,
         elapsed_ms: started.elapsed().as_secs_f64() * 1000.0,

@@ -346,6 +346,8 @@ pub struct KeypointsArgs {
 
 /// What `keypoints` made: the keypoints, written to the output folder.
 pub struct KeypointsOutput {
+    /// The files written, relative to the output folder (`staging::Staged::commit`).
+    pub files: Vec<String>,
     pub keypoints: VideoKeypoints,
 }
 
@@ -370,6 +372,6 @@ pub fn run_keypoints(
         progress,
     )?;
     keypoints.write(staged.dir())?;
-    staged.commit()?;
-    Ok(KeypointsOutput { keypoints })
+    let files = staged.commit()?;
+    Ok(KeypointsOutput { files, keypoints })
 }

@@ -55,10 +55,13 @@ fn show(command: &Command, outcome: &Outcome) {
     }
     match (command, outcome) {
         (Command::Study(args), Outcome::Study(out)) => print::study(args, out),
-        (Command::Analyze(args), Outcome::Analyze(AnalyzeOutput::One { analysis, summary })) => {
-            print::analysis(analysis, summary, &args.out)
-        }
-        (Command::Analyze(_), Outcome::Analyze(AnalyzeOutput::Batch { trials, table })) => {
+        (
+            Command::Analyze(args),
+            Outcome::Analyze(AnalyzeOutput::One {
+                analysis, summary, ..
+            }),
+        ) => print::analysis(analysis, summary, &args.out),
+        (Command::Analyze(_), Outcome::Analyze(AnalyzeOutput::Batch { trials, table, .. })) => {
             println!(
                 "analysed {trials} trials; wrote {} and one folder per trial",
                 table.display()

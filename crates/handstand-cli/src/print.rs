@@ -171,6 +171,7 @@ pub fn optimize(args: &OptimizeArgs, out: &OptimizeOutput) {
         analysis: a,
         summary,
         solve_s,
+        ..
     } = out;
     let l = pb.model.links.map(|l| l.length_m);
     let peak = a.shoulder_peak();

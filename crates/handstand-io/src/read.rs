@@ -31,7 +31,7 @@ use crate::formats::markers::{
 use crate::formats::{c3d, kinovea, trc};
 use crate::trial_csv::{parse_trial_csv, JOINT_COLUMNS};
 use handstand::analysis::{Trial, COORDINATE_NAMES};
-use handstand::clock::{regularize, resample_uniform, Clock};
+use handstand::clock::{regularize, Clock};
 use handstand::gaps::{fill_gaps, GapError, DEFAULT_MAX_GAP_FRAMES};
 use handstand::plausibility::check_link_lengths;
 use handstand::statistics::{median, upper_median};
@@ -131,6 +131,7 @@ pub enum Format {
     Csv,
     /// OpenSim TRC, as OpenSim, Sports2D and Pose2Sim write it.
     Trc,
+    /// C3D motion capture.
     C3d,
     /// A folder of OpenPose JSON files, one per frame.
     Openpose,
@@ -141,6 +142,40 @@ pub enum Format {
 }
 
 impl Format {
+    /// Every format, in the order options list them.
+    pub const ALL: [Format; 6] = [
+        Format::Csv,
+        Format::Trc,
+        Format::C3d,
+        Format::Openpose,
+        Format::Mediapipe,
+        Format::Kinovea,
+    ];
+
+    /// The format's name as an option gives it (`--format trc`, `format="trc"`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Format::Csv => "csv",
+            Format::Trc => "trc",
+            Format::C3d => "c3d",
+            Format::Openpose => "openpose",
+            Format::Mediapipe => "mediapipe",
+            Format::Kinovea => "kinovea",
+        }
+    }
+
+    /// What the format is, for an option's help.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Format::Csv => "handstand's own CSV (time, wrist_x, wrist_y, ...).",
+            Format::Trc => "OpenSim TRC, as OpenSim, Sports2D and Pose2Sim write it.",
+            Format::C3d => "C3D motion capture.",
+            Format::Openpose => "A folder of OpenPose JSON files, one per frame.",
+            Format::Mediapipe => "MediaPipe Pose landmarks, CSV or JSON.",
+            Format::Kinovea => "Kinovea trajectory export (CSV).",
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Format::Csv => "handstand CSV",
@@ -697,12 +732,7 @@ pub fn preprocess(
     }
     // 7. Irregular clocks.
     if irregular {
-        let series: Vec<Vec<f64>> = (0..8).map(|c| trial.coordinate(c)).collect();
-        let (time_s, resampled) = resample_uniform(&trial.time_s, &series);
-        trial.time_s = time_s;
-        for (c, x) in resampled.iter().enumerate() {
-            trial.set_coordinate(c, x);
-        }
+        trial = trial.resampled_uniformly();
     }
     Ok(LoadedTrial {
         trial,

@@ -66,6 +66,22 @@ impl Trial {
             *p = Posture::from_joints(j);
         }
     }
+
+    /// The trial resampled onto a uniform clock of as many frames, from its first time to
+    /// its last, every coordinate by a natural cubic spline (`clock::resample_uniform`): the
+    /// one treatment of an irregular clock, by the readers and by `analyze` alike.
+    pub fn resampled_uniformly(&self) -> Trial {
+        let series: Vec<Vec<f64>> = (0..8).map(|c| self.coordinate(c)).collect();
+        let (time_s, resampled) = resample_uniform(&self.time_s, &series);
+        let mut out = Trial {
+            time_s,
+            postures: self.postures.clone(),
+        };
+        for (c, x) in resampled.iter().enumerate() {
+            out.set_coordinate(c, x);
+        }
+        out
+    }
 }
 
 /// How to low-pass the coordinates.
@@ -574,15 +590,7 @@ fn on_uniform_clock(trial: &Trial, warnings: &mut Vec<String>) -> Trial {
             postures: trial.postures.clone(),
         };
     }
-    let series: Vec<Vec<f64>> = (0..8).map(|c| trial.coordinate(c)).collect();
-    let (time_s, resampled) = resample_uniform(&trial.time_s, &series);
-    let mut out = Trial {
-        time_s,
-        postures: trial.postures.clone(),
-    };
-    for (c, x) in resampled.iter().enumerate() {
-        out.set_coordinate(c, x);
-    }
+    let out = trial.resampled_uniformly();
     warnings.push(format!(
         "the time steps vary from {:.4} s to {:.4} s: the trial was resampled onto a uniform clock of as many frames by a natural cubic spline",
         steps.iter().copied().fold(f64::INFINITY, f64::min),
