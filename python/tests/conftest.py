@@ -20,8 +20,9 @@ def in_repo(monkeypatch):
 
 @pytest.fixture(scope="session")
 def cli():
-    """The `handstand` binary of this checkout, built once."""
-    subprocess.run(["cargo", "build", "--quiet", "-p", "handstand-cli"], cwd=REPO, check=True)
+    """The `handstand` binary of this checkout, built once, in the test profile `cargo test`
+    builds it in (no second build of the tree)."""
+    subprocess.run(["cargo", "build", "--quiet", "--profile", "test", "-p", "handstand-cli"], cwd=REPO, check=True)
     target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
     return str(target / "debug" / "handstand")
 

@@ -120,3 +120,10 @@ def test_bad_arrays():
     t[7] = t[6]
     with pytest.raises(handstand.HandstandError, match="handstand.Trial: frame 7: time .* does not increase"):
         handstand.Trial(t, trial.coordinates)
+
+
+def test_option_conflicts_name_keyword_arguments():
+    """The application layer's messages about options name them as Python spells them."""
+    with pytest.raises(handstand.HandstandError) as e:
+        handstand.read_trial(EXAMPLES[0], subject=SUBJECT, scale=0.01, calibrate_from_subject=True)
+    assert str(e.value) == "give only one of scale=, calibrate= and calibrate_from_subject="

@@ -279,3 +279,74 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod rendering {
+    use super::*;
+    use handstand::analysis::AnalysisError;
+
+    #[test]
+    fn a_usage_message_names_its_options_as_the_front_end_does() {
+        let u = Usage::says("give only one of ")
+            .option("scale")
+            .text(" and ")
+            .option("calibrate-from-subject");
+        assert_eq!(
+            u.render(Spelling::Flags),
+            "give only one of --scale and --calibrate-from-subject"
+        );
+        assert_eq!(
+            Error::from(u).render(Spelling::Keywords),
+            "give only one of scale= and calibrate_from_subject="
+        );
+    }
+
+    #[test]
+    fn every_kind_of_error_says_where_and_why() {
+        let analysis = Error::Analysis {
+            place: "s.toml".into(),
+            error: AnalysisError::TimeNotIncreasing { frame: 3 },
+            note: Some("the trial's lengths are the medians".into()),
+        };
+        assert!(
+            analysis.to_string().starts_with("s.toml: ")
+                && analysis
+                    .to_string()
+                    .ends_with(" (the trial's lengths are the medians)")
+        );
+        let io = io_error(
+            Path::new("out/a.csv"),
+            "write",
+            std::io::Error::other("disk full"),
+        );
+        assert_eq!(io.to_string(), "out/a.csv: cannot write: disk full");
+        assert_eq!(
+            Error::refused("plan.toml: key 'ip'", "no balance").to_string(),
+            "plan.toml: key 'ip': no balance"
+        );
+        assert_eq!(
+            Error::refused("", "frames too short").to_string(),
+            "frames too short"
+        );
+        let batch = Error::Batch {
+            failures: vec![
+                Error::refused("a.csv", "bad"),
+                Error::refused("b.csv", "worse"),
+            ],
+            total: 5,
+            table: PathBuf::from("out/trials.csv"),
+        };
+        assert_eq!(
+            batch.to_string(),
+            "a.csv: bad\nb.csv: worse\n2 of 5 trials failed (see above, and their rows of out/trials.csv); the other 3 were analysed and written"
+        );
+        let stopped = Error::Stopped {
+            error: Box::new(Error::refused("a.csv", "bad")),
+            out: PathBuf::from("out"),
+        };
+        assert_eq!(
+            stopped.render(Spelling::Keywords),
+            "a.csv: bad\n(fail_fast=: stopped at this trial; out was left as it was)"
+        );
+    }
+}

@@ -1,6 +1,7 @@
 //! What each command prints on success: a short summary for people (the files hold the rest).
 
 use handstand::analysis::{Analysis, CutoffUsed};
+use handstand::inverse_dynamics::SHOULDER;
 use handstand::optimal_press::GhjfShare;
 use handstand_app::optimize::{OptimizeArgs, OptimizeOutput};
 use handstand_app::simulate::{hip_change, SimulateArgs, SimulateOutput};
@@ -89,7 +90,7 @@ pub fn analysis(a: &Analysis, s: &Summary, out: &Path) {
     println!(
         "  shoulder peak {:.0} % of planche ({:.1} N m; planche {:.1} N m) at shoulder angle {:.0} deg{}",
         peak.pct_planche,
-        a.frames[peak.frame].loads[1].torque_nm,
+        a.frames[peak.frame].loads[SHOULDER].torque_nm,
         a.planche_torque_nm,
         peak.shoulder_angle_rad.to_degrees(),
         if a.phases.ip.is_some() && a.phases.fp.is_some() {
@@ -195,7 +196,7 @@ pub fn optimize(args: &OptimizeArgs, out: &OptimizeOutput) {
     );
     println!(
         "  effort J {:.4} s; peak shoulder torque {:.0} % of planche ({:.1} N m; planche {:.1} N m) at shoulder angle {:.0} deg; impulse {:.1} N m s",
-        press.effort, peak.pct_planche, a.frames[peak.frame].loads[1].torque_nm, a.planche_torque_nm, peak.shoulder_angle_rad.to_degrees(), a.shoulder_impulse_nms()
+        press.effort, peak.pct_planche, a.frames[peak.frame].loads[SHOULDER].torque_nm, a.planche_torque_nm, peak.shoulder_angle_rad.to_degrees(), a.shoulder_impulse_nms()
     );
     let r = &press.solver;
     println!(

@@ -5,6 +5,7 @@
 mod common;
 use common::*;
 use handstand::inverse_dynamics::inverse_dynamics;
+use handstand::inverse_dynamics::WRIST;
 use handstand::kinematics::chain_motion;
 use handstand::segments::{dempster, Subject};
 use handstand::vec2::Vec2;
@@ -227,7 +228,7 @@ fn the_torques_written_are_newton_euler_on_the_motion_written() {
         for j in 0..3 {
             worst = worst.max((loads[j].torque_nm - torque_cols[j][k]).abs());
         }
-        worst_force = worst_force.max((loads[0].force_n.y - force_y[k]).abs());
+        worst_force = worst_force.max((loads[WRIST].force_n.y - force_y[k]).abs());
     }
     // 0.5 N m is 0.2 % of the planche torque (264 N m), 0.5 N of the body's 640 N weight:
     // the rounding above times the body's inertia about the wrist (about 60 kg m²) at most;

@@ -4,6 +4,7 @@
 //! report (`column`) all take them from `COLUMNS`.
 
 use handstand::analysis::{Analysis, FrameValue};
+use handstand::inverse_dynamics::{HIP, SHOULDER, WRIST};
 use handstand::strength::{utilisation_series, Capacities, Direction};
 use handstand::study::over_normalized_time;
 use handstand::uncertainty::SERIES;
@@ -218,63 +219,63 @@ pub const COLUMNS: [Column; 37] = [
         unit: "N",
         meaning: "Horizontal force of the bar on the arms",
         computed: FORCE,
-        value: |a, k| num(a.frames[k].loads[0].force_n.x),
+        value: |a, k| num(a.frames[k].loads[WRIST].force_n.x),
     },
     Column {
         name: "F_wrist_y_N",
         unit: "N",
         meaning: "Vertical force of the bar on the arms",
         computed: FORCE,
-        value: |a, k| num(a.frames[k].loads[0].force_n.y),
+        value: |a, k| num(a.frames[k].loads[WRIST].force_n.y),
     },
     Column {
         name: "T_wrist_Nm",
         unit: "N m",
         meaning: "Wrist torque on the arms (counterclockwise positive)",
         computed: TORQUE,
-        value: |a, k| num(a.frames[k].loads[0].torque_nm),
+        value: |a, k| num(a.frames[k].loads[WRIST].torque_nm),
     },
     Column {
         name: "F_shoulder_x_N",
         unit: "N",
         meaning: "Horizontal force on the trunk by the arms at the shoulder",
         computed: FORCE,
-        value: |a, k| num(a.frames[k].loads[1].force_n.x),
+        value: |a, k| num(a.frames[k].loads[SHOULDER].force_n.x),
     },
     Column {
         name: "F_shoulder_y_N",
         unit: "N",
         meaning: "Vertical force on the trunk by the arms at the shoulder",
         computed: FORCE,
-        value: |a, k| num(a.frames[k].loads[1].force_n.y),
+        value: |a, k| num(a.frames[k].loads[SHOULDER].force_n.y),
     },
     Column {
         name: "T_shoulder_Nm",
         unit: "N m",
         meaning: "Shoulder torque on the trunk (counterclockwise positive; flexion that lifts the legs is negative)",
         computed: TORQUE,
-        value: |a, k| num(a.frames[k].loads[1].torque_nm),
+        value: |a, k| num(a.frames[k].loads[SHOULDER].torque_nm),
     },
     Column {
         name: "F_hip_x_N",
         unit: "N",
         meaning: "Horizontal force on the legs by the trunk at the hip",
         computed: FORCE,
-        value: |a, k| num(a.frames[k].loads[2].force_n.x),
+        value: |a, k| num(a.frames[k].loads[HIP].force_n.x),
     },
     Column {
         name: "F_hip_y_N",
         unit: "N",
         meaning: "Vertical force on the legs by the trunk at the hip",
         computed: FORCE,
-        value: |a, k| num(a.frames[k].loads[2].force_n.y),
+        value: |a, k| num(a.frames[k].loads[HIP].force_n.y),
     },
     Column {
         name: "T_hip_Nm",
         unit: "N m",
         meaning: "Hip torque on the legs (counterclockwise positive)",
         computed: TORQUE,
-        value: |a, k| num(a.frames[k].loads[2].torque_nm),
+        value: |a, k| num(a.frames[k].loads[HIP].torque_nm),
     },
     Column {
         name: "T_shoulder_pct_planche",
@@ -309,7 +310,7 @@ pub const COLUMNS: [Column; 37] = [
         unit: "m",
         meaning: "Wrist torque per body weight: the horizontal offset of the CM from the wrist that gravity alone would need for this torque",
         computed: "T_wrist / (M g), M the body mass, g = 9.81 m/s² (at rest it equals cm_x_m, docs/MODEL.md §4).",
-        value: |a, k| num(a.frames[k].loads[0].torque_nm / (a.model.total_mass_kg() * handstand::vec2::G_M_S2)),
+        value: |a, k| num(a.frames[k].loads[WRIST].torque_nm / (a.model.total_mass_kg() * handstand::vec2::G_M_S2)),
     },
 ];
 

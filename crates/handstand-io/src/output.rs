@@ -262,6 +262,7 @@ pub fn trials_table(rows: &[TrialRow]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use handstand::inverse_dynamics::SHOULDER;
 
     /// A simulated press of a 68 kg subject (Dempster's table), 6 s from IP to FP.
     fn press() -> Analysis {
@@ -324,7 +325,7 @@ mod tests {
         assert!((hip - a.frames[k].hip_angle_rad.to_degrees()).abs() < 1e-6);
         assert_eq!(at("phase"), "ghjf_to_fp");
         let t: f64 = at("T_shoulder_Nm").parse().unwrap();
-        assert!((t - a.frames[k].loads[1].torque_nm).abs() < 1e-6);
+        assert!((t - a.frames[k].loads[SHOULDER].torque_nm).abs() < 1e-6);
     }
 
     #[test]

@@ -7,6 +7,7 @@
 //! before and after the types existed compare equal line by line.
 
 use handstand::analysis::{Analysis, CutoffUsed, COORDINATE_NAMES};
+use handstand::inverse_dynamics::SHOULDER;
 use handstand::optimal_press::{
     GhjfShare, OptimalPress, PressProblem, REFINEMENT_TOLERANCE, STARTS_AGREE,
 };
@@ -495,7 +496,7 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Summary {
         peak_shoulder_at_shoulder_angle_deg: deg(peak.shoulder_angle_rad),
         peak_shoulder_pct_planche: round(peak.pct_planche, 2),
         peak_shoulder_time_s: round(a.frames[peak.frame].time_s, 4),
-        peak_shoulder_torque_Nm: round(a.frames[peak.frame].loads[1].torque_nm, 3),
+        peak_shoulder_torque_Nm: round(a.frames[peak.frame].loads[SHOULDER].torque_nm, 3),
         phases: ByEvent::from_frames(&a.phases, |k| {
             k.map(|k| PhaseEvent {
                 frame: k,

@@ -7,6 +7,7 @@ use crate::center_of_mass::{center_of_mass, center_of_mass_angle};
 use crate::clock::{regularize, resample_uniform, Clock};
 use crate::filter::{residual_analysis, zero_lag_low_pass, FilterError};
 use crate::inverse_dynamics::{inverse_dynamics, JointLoads};
+use crate::inverse_dynamics::{SHOULDER, WRIST};
 use crate::kinematics::{kinematics, Kinematics};
 use crate::phases::{detect_phases, timing, PhaseError, PhaseEvents, PhaseOptions, Phases, Timing};
 use crate::plausibility::{
@@ -367,7 +368,7 @@ impl Analysis {
         self.frames
             .iter()
             .enumerate()
-            .map(|(k, f)| (k, f.loads[0].force_n.norm()))
+            .map(|(k, f)| (k, f.loads[WRIST].force_n.norm()))
             .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best })
     }
 
@@ -385,7 +386,7 @@ impl Analysis {
         self.movement()
             .windows(2)
             .map(|w| {
-                0.5 * (w[0].loads[1].torque_nm.abs() + w[1].loads[1].torque_nm.abs())
+                0.5 * (w[0].loads[SHOULDER].torque_nm.abs() + w[1].loads[SHOULDER].torque_nm.abs())
                     * (w[1].time_s - w[0].time_s)
             })
             .sum()
@@ -793,7 +794,7 @@ fn analyze_with(
                 cm,
                 cm_angle_rad: center_of_mass_angle(cm),
                 loads,
-                shoulder_pct_planche: percent_of_planche(loads[1].torque_nm, planche),
+                shoulder_pct_planche: percent_of_planche(loads[SHOULDER].torque_nm, planche),
                 balance_theta1_rad: balance_wrist_angle_for_posture(theta[0][k], cm),
             }
         })

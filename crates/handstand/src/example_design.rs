@@ -43,6 +43,7 @@
 use crate::balance::{planche_torque_nm, wrist_angle_for_cm_offset};
 use crate::center_of_mass::center_of_mass;
 use crate::inverse_dynamics::inverse_dynamics;
+use crate::inverse_dynamics::SHOULDER;
 use crate::kinematics::chain_motion;
 use crate::optimal_press::qp::{self, Row};
 use crate::optimal_press::spline::Knots;
@@ -396,7 +397,7 @@ impl DesignedPress {
                     hip_rad: h,
                     cm_x_m: x,
                     omega_rad_s: omega,
-                    shoulder_pct_planche: 100.0 * loads[1].torque_nm / planche,
+                    shoulder_pct_planche: 100.0 * loads[SHOULDER].torque_nm / planche,
                     cm_y_m: center_of_mass(model, &posture).y,
                 })
             })

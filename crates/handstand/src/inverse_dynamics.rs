@@ -26,9 +26,14 @@ pub struct JointLoad {
     pub torque_nm: f64,
 }
 
-/// Joint loads at the wrist, shoulder and hip (index 0, 1, 2: the proximal joint of each
-/// link).
+/// Joint loads at the wrist, shoulder and hip (`WRIST`, `SHOULDER`, `HIP`: the proximal
+/// joint of each link).
 pub type JointLoads = [JointLoad; 3];
+
+/// The index of each joint's load in `JointLoads` (and of the link it is proximal to).
+pub const WRIST: usize = 0;
+pub const SHOULDER: usize = 1;
+pub const HIP: usize = 2;
 
 /// Solves the Appendix's equations for one frame.
 #[inline]
@@ -99,16 +104,16 @@ mod tests {
         let [_, trunk, legs] = model.links;
         let expected =
             -G_M_S2 * (trunk.mass_kg * trunk.com_m + legs.mass_kg * (trunk.length_m + legs.com_m));
-        assert!((loads[1].torque_nm - expected).abs() < 1e-9);
+        assert!((loads[SHOULDER].torque_nm - expected).abs() < 1e-9);
         assert!(
-            loads[1].torque_nm < 0.0,
+            loads[SHOULDER].torque_nm < 0.0,
             "the planche needs a clockwise (flexor) shoulder torque"
         );
         // Hip holds the legs: -g m3 r3 with the legs horizontal behind.
-        assert!((loads[2].torque_nm + G_M_S2 * legs.mass_kg * legs.com_m).abs() < 1e-9);
+        assert!((loads[HIP].torque_nm + G_M_S2 * legs.mass_kg * legs.com_m).abs() < 1e-9);
         // Wrist: T = g M x_cm.
         let x_cm = center_of_mass(&model, &posture).x;
-        assert!((loads[0].torque_nm - G_M_S2 * model.total_mass_kg() * x_cm).abs() < 1e-9);
-        assert!((loads[0].force_n.y - G_M_S2 * model.total_mass_kg()).abs() < 1e-9);
+        assert!((loads[WRIST].torque_nm - G_M_S2 * model.total_mass_kg() * x_cm).abs() < 1e-9);
+        assert!((loads[WRIST].force_n.y - G_M_S2 * model.total_mass_kg()).abs() < 1e-9);
     }
 }

@@ -8,7 +8,7 @@
 //! three-link functions are that chain's with N = 3.
 //!
 //! ```
-//! use handstand::{analysis::*, posture::Posture, segments::*, vec2::Vec2};
+//! use handstand::{analysis::*, inverse_dynamics::SHOULDER, posture::Posture, segments::*, vec2::Vec2};
 //! // A body turning slowly about the wrist, straight arms and a fixed pike.
 //! let time_s: Vec<f64> = (0..64).map(|k| k as f64 / 32.0).collect();
 //! let postures = time_s.iter().map(|&t| {
@@ -18,7 +18,7 @@
 //! let subject = Subject::new(65.0, dempster());
 //! let opts = AnalysisOptions { cutoff: CutoffChoice::None, ..Default::default() };
 //! let a = analyze(&Trial { time_s, postures }, &subject, &opts).unwrap();
-//! println!("shoulder torque at frame 10: {:.1} N m", a.frames[10].loads[1].torque_nm);
+//! println!("shoulder torque at frame 10: {:.1} N m", a.frames[10].loads[SHOULDER].torque_nm);
 //! ```
 
 pub mod analysis;

@@ -22,6 +22,7 @@
 
 use crate::analysis::{analyze, Analysis, AnalysisOptions, CutoffChoice, CutoffUsed, Frame, Trial};
 use crate::filter::{zero_lag_low_pass, FilterError};
+use crate::inverse_dynamics::{HIP, SHOULDER, WRIST};
 use crate::posture::Posture;
 use crate::segments::{de_leva_male, dempster, LinkFractions, SegmentTable, Subject};
 use crate::statistics::median;
@@ -368,15 +369,15 @@ pub type SeriesDef = (&'static str, fn(&Frame) -> f64);
 pub const SERIES: [SeriesDef; 13] = [
     ("cm_x_m", |f| f.cm.x),
     ("cm_y_m", |f| f.cm.y),
-    ("F_wrist_x_N", |f| f.loads[0].force_n.x),
-    ("F_wrist_y_N", |f| f.loads[0].force_n.y),
-    ("T_wrist_Nm", |f| f.loads[0].torque_nm),
-    ("F_shoulder_x_N", |f| f.loads[1].force_n.x),
-    ("F_shoulder_y_N", |f| f.loads[1].force_n.y),
-    ("T_shoulder_Nm", |f| f.loads[1].torque_nm),
-    ("F_hip_x_N", |f| f.loads[2].force_n.x),
-    ("F_hip_y_N", |f| f.loads[2].force_n.y),
-    ("T_hip_Nm", |f| f.loads[2].torque_nm),
+    ("F_wrist_x_N", |f| f.loads[WRIST].force_n.x),
+    ("F_wrist_y_N", |f| f.loads[WRIST].force_n.y),
+    ("T_wrist_Nm", |f| f.loads[WRIST].torque_nm),
+    ("F_shoulder_x_N", |f| f.loads[SHOULDER].force_n.x),
+    ("F_shoulder_y_N", |f| f.loads[SHOULDER].force_n.y),
+    ("T_shoulder_Nm", |f| f.loads[SHOULDER].torque_nm),
+    ("F_hip_x_N", |f| f.loads[HIP].force_n.x),
+    ("F_hip_y_N", |f| f.loads[HIP].force_n.y),
+    ("T_hip_Nm", |f| f.loads[HIP].torque_nm),
     ("T_shoulder_pct_planche", |f| f.shoulder_pct_planche),
     ("balance_theta1_deg", |f| {
         f.balance_theta1_rad.map_or(f64::NAN, f64::to_degrees)
@@ -400,7 +401,7 @@ fn outcome(a: &Analysis, with_series: bool) -> Outcome {
     let peak = a.shoulder_peak();
     let mut scalars = [None; SCALARS];
     scalars[0] = Some(peak.pct_planche);
-    scalars[1] = Some(a.frames[peak.frame].loads[1].torque_nm);
+    scalars[1] = Some(a.frames[peak.frame].loads[SHOULDER].torque_nm);
     scalars[2] = Some(a.shoulder_impulse_nms());
     scalars[3] = Some(a.max_cm_horizontal_m());
     for (e, (_, k)) in a.phase_frames().into_iter().enumerate() {

@@ -10,6 +10,7 @@ use handstand::balance::{
 use handstand::center_of_mass::chain_center_of_mass;
 use handstand::chain::{segment_angles_from_joints, Chain};
 use handstand::inverse_dynamics::{chain_inverse_dynamics, inverse_dynamics};
+use handstand::inverse_dynamics::{SHOULDER, WRIST};
 use handstand::kinematics::{chain_kinematics, chain_motion, exact_chain_motion};
 use handstand::segments::{chain_table, compose_link, BodyModel, Link, PlacedSegment, TABLE_NAMES};
 use handstand::vec2::Vec2;
@@ -177,9 +178,15 @@ fn bending_the_elbows_moves_the_balance() {
     let zero = [0.0; 4];
     let (posture, motion) = exact_chain_motion(&chain, Vec2::ZERO, &theta, &zero, &zero);
     let loads = chain_inverse_dynamics(&chain, &posture, &motion);
-    assert!(loads[0].torque_nm.abs() < 1e-9, "balanced: no wrist torque");
-    assert!((loads[0].force_n.y - 60.0 * 9.81).abs() < 1e-9);
-    assert!(loads[1].torque_nm.abs() > 1.0, "the bent elbow is loaded");
+    assert!(
+        loads[WRIST].torque_nm.abs() < 1e-9,
+        "balanced: no wrist torque"
+    );
+    assert!((loads[WRIST].force_n.y - 60.0 * 9.81).abs() < 1e-9);
+    assert!(
+        loads[SHOULDER].torque_nm.abs() > 1.0,
+        "the bent elbow is loaded"
+    );
 }
 
 #[test]

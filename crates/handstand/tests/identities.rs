@@ -6,6 +6,7 @@
 
 use handstand::center_of_mass::center_of_mass;
 use handstand::inverse_dynamics::inverse_dynamics;
+use handstand::inverse_dynamics::{HIP, SHOULDER, WRIST};
 use handstand::kinematics::chain_motion;
 use handstand::lagrangian::joint_torques;
 use handstand::segments::{table_by_name, BodyModel, LinkOverrides, Subject, TABLE_NAMES};
@@ -61,7 +62,7 @@ proptest! {
         }
         // The wrist torque at rest is g M x_cm.
         let x_cm = center_of_mass(&model, &posture).x;
-        prop_assert!(close(loads[0].torque_nm, G_M_S2 * model.total_mass_kg() * x_cm, 1000.0));
+        prop_assert!(close(loads[WRIST].torque_nm, G_M_S2 * model.total_mass_kg() * x_cm, 1000.0));
     }
 
     /// The bar force is the whole body's momentum rate minus its weight: F_w = M (a_cm - g).
@@ -71,7 +72,7 @@ proptest! {
         let loads = inverse_dynamics(&model, &posture, &motion);
         let momentum_rate = (0..3).fold(Vec2::ZERO, |acc, i| acc + motion[i].com_accel * model.links[i].mass_kg);
         let expected = momentum_rate - GRAVITY * model.total_mass_kg();
-        prop_assert!(close(loads[0].force_n.x, expected.x, 1000.0) && close(loads[0].force_n.y, expected.y, 1000.0));
+        prop_assert!(close(loads[WRIST].force_n.x, expected.x, 1000.0) && close(loads[WRIST].force_n.y, expected.y, 1000.0));
     }
 
     /// The wrist torque is the rate of change of angular momentum about the (fixed) wrist minus
@@ -87,7 +88,7 @@ proptest! {
             let r = m.com - wrist;
             expected += l.inertia_kgm2 * m.alpha_rad_s2 + l.mass_kg * r.cross(m.com_accel) - r.cross(GRAVITY * l.mass_kg);
         }
-        prop_assert!(close(loads[0].torque_nm, expected, 1000.0), "{} vs {}", loads[0].torque_nm, expected);
+        prop_assert!(close(loads[WRIST].torque_nm, expected, 1000.0), "{} vs {}", loads[WRIST].torque_nm, expected);
     }
 
     /// Newton-Euler and the Lagrangian M(q) q'' + C q' + G in relative joint angles give the
@@ -118,7 +119,7 @@ proptest! {
             let v = vel[i].com_accel;
             energy_rate += l.mass_kg * v.dot(m.com_accel) + l.inertia_kgm2 * omega[i] * alpha[i] - l.mass_kg * v.dot(GRAVITY);
         }
-        let power = loads[0].torque_nm * omega[0] + loads[1].torque_nm * (omega[1] - omega[0]) + loads[2].torque_nm * (omega[2] - omega[1]);
+        let power = loads[WRIST].torque_nm * omega[0] + loads[SHOULDER].torque_nm * (omega[1] - omega[0]) + loads[HIP].torque_nm * (omega[2] - omega[1]);
         prop_assert!(close(power, energy_rate, 10000.0), "{} vs {}", power, energy_rate);
     }
 }

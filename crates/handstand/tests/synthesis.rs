@@ -2,6 +2,7 @@
 //! built into it.
 
 use handstand::analysis::{analyze, AnalysisOptions, CutoffChoice, Facing};
+use handstand::inverse_dynamics::SHOULDER;
 use handstand::phases::PhaseOptions;
 use handstand::profiles::Profile;
 use handstand::segments::{dempster, Subject};
@@ -146,7 +147,7 @@ fn mirrored_data_is_detected_and_gives_the_same_torques() {
     let a = analyze(&press.trial, &subject(), &unfiltered).unwrap();
     assert!(a.mirrored && a.warnings.iter().any(|w| w.contains("mirrored")));
     for (x, y) in a.frames.iter().zip(&direct.frames) {
-        assert!((x.loads[1].torque_nm - y.loads[1].torque_nm).abs() < 1e-9);
+        assert!((x.loads[SHOULDER].torque_nm - y.loads[SHOULDER].torque_nm).abs() < 1e-9);
     }
     // Forcing +x keeps the data as it is; its joint angles then run the wrong way, so the
     // phases must be given.

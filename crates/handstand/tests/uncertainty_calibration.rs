@@ -5,6 +5,7 @@
 //! twice the width.
 
 use handstand::analysis::{analyze, Analysis, AnalysisOptions, CutoffChoice, Facing, Trial};
+use handstand::inverse_dynamics::SHOULDER;
 use handstand::posture::Posture;
 use handstand::segments::{dempster, Subject};
 use handstand::synthesis::{synthesize, PressPlan};
@@ -132,7 +133,7 @@ fn no_source_gives_zero_width_and_twice_the_noise_about_twice_the_width() {
         );
     }
     let t = u.series("T_shoulder_Nm").unwrap();
-    assert_eq!(t.p05[50], base.frames[50].loads[1].torque_nm);
+    assert_eq!(t.p05[50], base.frames[50].loads[SHOULDER].torque_nm);
 
     // A value at one frame is nearly linear in the noise: twice the noise, twice the width.
     // The peak is a maximum over frames, which noise moves between frames: its width grows
