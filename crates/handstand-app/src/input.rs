@@ -332,7 +332,8 @@ impl InputArgs {
     }
 }
 
-/// Reads a trial in any supported format (not a video: `load_trial_and_video`).
+/// Reads a trial in any supported format, a video or image frames too (their keypoints
+/// and overlay pictures kept nowhere: `load_trial_and_video` writes them).
 pub fn load_trial(
     path: &Path,
     args: &InputArgs,
