@@ -167,6 +167,11 @@ impl ChainPose {
     }
 
     /// The links' motion for segment angular velocities and accelerations (`chain_motion`).
+    /// Each link's unit vector, proximal to distal joint.
+    pub fn unit(&self) -> &[Vec2; 3] {
+        &self.unit
+    }
+
     pub fn motion(&self, model: &BodyModel, omega: [f64; 3], alpha: [f64; 3]) -> [LinkMotion; 3] {
         let mut motion = [LinkMotion::default(); 3];
         motion_along(

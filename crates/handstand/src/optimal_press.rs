@@ -446,31 +446,46 @@ impl PressState {
     }
 }
 
-/// The balanced posture for given S and H: theta from Equation 2, and the height of the CM
-/// above the wrist (positive: it is straight above).
+/// The balanced posture for given S and H: theta from Equation 2, the height of the CM
+/// above the wrist (positive: it is straight above), and the levers of its horizontal
+/// acceleration (`cm_accel_x`).
 struct Pose {
     theta: [f64; 3],
     chain: ChainPose,
     cm_height_m: f64,
+    levers: [Vec2; 3],
 }
 
 fn balanced_pose(model: &BodyModel, shoulder: f64, hip: f64) -> Option<Pose> {
     let theta1 = balance_wrist_angle(model, shoulder, hip)?;
     let theta = segment_angles_from_joints(theta1, shoulder, hip);
     let chain = ChainPose::new(model, Vec2::ZERO, theta);
+    let l = &model.links;
+    let m = model.total_mass_kg();
+    // k_i: the mass-weighted distance from joint i to the CMs its rotation carries.
+    let k = [0, 1, 2].map(|i| {
+        (l[i].mass_kg * l[i].com_m
+            + l[i].length_m * l[i + 1..].iter().map(|x| x.mass_kg).sum::<f64>())
+            / m
+    });
+    let unit = chain.unit();
     Some(Pose {
         theta,
-        chain,
         cm_height_m: center_of_mass(model, &chain.posture).y,
+        levers: [0, 1, 2].map(|i| unit[i] * k[i]),
+        chain,
     })
 }
 
-/// The whole-body CM's horizontal acceleration for link motions.
-fn cm_accel_x(model: &BodyModel, links: &[LinkMotion; 3]) -> f64 {
-    (0..3)
-        .map(|i| model.links[i].mass_kg * links[i].com_accel.x)
+/// The whole-body CM's horizontal acceleration in a pose, for segment rates and
+/// accelerations. With the wrist fixed, each link's rotation moves every CM beyond its
+/// proximal joint, so `a_x = -sum_i k_i (sin(theta_i) alpha_i + cos(theta_i) omega_i²)`,
+/// `k_i = (m_i c_i + l_i sum_{j>i} m_j) / M` (`c_i` the link's CM from its proximal joint):
+/// the CM's acceleration of `chain_motion`, without computing each link's.
+fn cm_accel_x(pose: &Pose, omega: [f64; 3], alpha: [f64; 3]) -> f64 {
+    -(0..3)
+        .map(|i| pose.levers[i].y * alpha[i] + pose.levers[i].x * omega[i] * omega[i])
         .sum::<f64>()
-        / model.total_mass_kg()
 }
 
 /// The state of the balanced chain for a pose and the joint rates `(S', S'', H', H'')`.
@@ -480,17 +495,15 @@ fn cm_accel_x(model: &BodyModel, links: &[LinkMotion; 3]) -> f64 {
 /// accelerations. Balance holds at every instant, so the CM's horizontal velocity and
 /// acceleration are zero. Both are affine in omega1 (alpha1) with slope -y_cm: the velocity
 /// is the same linear map of the rates as the tangential part of the acceleration is of the
-/// angular accelerations (`chain_motion` with zero rates), so
+/// angular accelerations (`cm_accel_x` with zero rates), so
 /// `omega1 = a_x(0, -s) / y_cm` and `alpha1 = a_x(omega, (0, -a2, -a3)) / y_cm`.
 fn press_state(model: &BodyModel, pose: &Pose, rates: [f64; 4]) -> PressState {
     let [sd, sdd, hd, hdd] = rates;
-    let chain = &pose.chain;
-    let tangential = chain.motion(model, [0.0; 3], [0.0, -sd, -sd - hd]);
-    let w1 = cm_accel_x(model, &tangential) / pose.cm_height_m;
+    let w1 = cm_accel_x(pose, [0.0; 3], [0.0, -sd, -sd - hd]) / pose.cm_height_m;
     let omega = [w1, w1 - sd, w1 - sd - hd];
-    let without = chain.motion(model, omega, [0.0, -sdd, -sdd - hdd]);
-    let a1 = cm_accel_x(model, &without) / pose.cm_height_m;
+    let a1 = cm_accel_x(pose, omega, [0.0, -sdd, -sdd - hdd]) / pose.cm_height_m;
     let alpha = [a1, a1 - sdd, a1 - sdd - hdd];
+    let chain = &pose.chain;
     let links = chain.motion(model, omega, alpha);
     PressState {
         theta_rad: pose.theta,
@@ -2137,6 +2150,30 @@ mod tests {
     }
 
     #[test]
+    fn the_cm_acceleration_levers_are_the_kinematics() {
+        // Any rates, any accelerations (not only balanced ones): the closed form equals the
+        // mass-weighted CM accelerations of the links' own motions, to rounding.
+        let m = model();
+        for (s, h, omega, alpha) in [
+            (0.3, 1.4, [0.7, -1.2, 2.5], [3.0, -0.4, 1.1]),
+            (2.2, 0.8, [-2.0, 0.3, -0.9], [-1.5, 2.2, -3.3]),
+        ] {
+            let pose = balanced_pose(&m, s, h).unwrap();
+            let links = pose.chain.motion(&m, omega, alpha);
+            let kinematics = (0..3)
+                .map(|i| m.links[i].mass_kg * links[i].com_accel.x)
+                .sum::<f64>()
+                / m.total_mass_kg();
+            let closed = cm_accel_x(&pose, omega, alpha);
+            assert!(
+                (closed - kinematics).abs() < 1e-12,
+                "{closed} vs {kinematics}"
+            );
+            assert!(kinematics.abs() > 0.1, "a case that tests something");
+        }
+    }
+
+    #[test]
     fn balance_holds_and_theta1_rates_are_its_derivatives() {
         // A motion of S and H; theta1 from Equation 2 at t ± h differentiated numerically
         // must equal the state's omega1 and alpha1, and the CM stays over the wrist.
@@ -2173,7 +2210,13 @@ mod tests {
                 st.alpha_rad_s2[0]
             );
             assert!(center_of_mass(&m, &st.posture).x.abs() < 1e-12);
-            assert!(cm_accel_x(&m, &st.links).abs() < 1e-10);
+            // The CM's acceleration of the links' own motions: balance holds at every
+            // instant, so it is zero (the levers of `cm_accel_x` are the kinematics').
+            let cm_accel = (0..3)
+                .map(|i| m.links[i].mass_kg * st.links[i].com_accel.x)
+                .sum::<f64>()
+                / m.total_mass_kg();
+            assert!(cm_accel.abs() < 1e-10, "{cm_accel}");
         }
     }
 
