@@ -13,7 +13,8 @@ Keyword options are the command line's flags with ``_`` for ``-``: ``cutoff="aut
 ``--cutoff auto``, ``trust_invalid=True`` is ``--trust-invalid``, a tuple is joined by commas
 (``hampel=(5, 3)``), a dict of joints is ``JOINT=NAME,...`` (``markers={"wrist": "LWrist"}``),
 a list repeats the flag. Bad input raises :class:`HandstandError` (a ``ValueError``) with the
-command line's message, naming the file, line and column or key; a missing file raises
+command line's message, naming the file, line and column or key, and the keyword argument that
+would help (``units="mm"`` where the command line says ``--units mm``); a missing file raises
 ``FileNotFoundError``. The example presses in ``examples/`` are SYNTHETIC (made by this
 project's model), not measurements.
 """
