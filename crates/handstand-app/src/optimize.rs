@@ -15,7 +15,7 @@ use handstand::optimal_press::{
 };
 use handstand::plausibility::{press_time_plausible, PLAUSIBLE_PRESS_TIME_S};
 use handstand_io::columns::ExtraColumn;
-use handstand_io::subject_toml::read_subject;
+use handstand_io::subject_toml::{read_subject, LoadedSubject};
 use handstand_io::summary::{summary, with_optimal_sections, Summary, SummaryContext};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -133,11 +133,11 @@ pub fn parse_share(s: &str) -> Result<GhjfShare, String> {
 /// film's context and what was assumed of a film without IP or FP.
 fn problem(
     args: &OptimizeArgs,
+    subject: &LoadedSubject,
 ) -> Result<(PressProblem, Option<SummaryContext>, Vec<String>), Error> {
-    let subject = read_subject(&args.subject)?;
     let (film, ctx) = match &args.like {
         Some(path) => {
-            let source = Source::read(path, &args.input, subject, None, &Silent)?;
+            let source = Source::read(path, &args.input, subject.clone(), None, &Silent)?;
             let analysis = source.analyze(&args.input.analysis_options())?;
             (
                 Some(PressProblem::like_film(&analysis)),
@@ -150,7 +150,6 @@ fn problem(
     let model = match like {
         Some(f) => f.model,
         None => {
-            let subject = read_subject(&args.subject)?;
             let lengths =
                 lengths_from_subject(&args.subject, &subject.subject, "optimize without --like")?;
             subject
@@ -205,8 +204,8 @@ pub struct OptimizeOutput {
 }
 
 pub fn run(args: &OptimizeArgs) -> Result<OptimizeOutput, Error> {
-    let (pb, film_ctx, film_notes) = problem(args)?;
     let subject = read_subject(&args.subject)?;
+    let (pb, film_ctx, film_notes) = problem(args, &subject)?;
     let started = Instant::now();
     let press: OptimalPress = optimize(&pb).map_err(|error| Error::Optimize {
         doing: "optimize the press",

@@ -26,6 +26,9 @@
 //! counted as ambiguous); if none is, the tracked person is missing in that frame, and the
 //! frame is a gap, never another person.
 
+// The upper median (no averaging: the value is one of the samples).
+use handstand::statistics::upper_median;
+
 /// Which detected person to follow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Person {
@@ -113,9 +116,6 @@ pub struct NoSuchPerson {
     pub people: usize,
 }
 
-// The upper median (no averaging, so the value is one of the samples); None when empty.
-use handstand::statistics::upper_median as median;
-
 fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
@@ -166,7 +166,7 @@ fn displacement(a: &[Option<[f64; 2]>], b: &[Option<[f64; 2]>]) -> Option<f64> {
     if d.len() < MIN_SHARED_KEYPOINTS {
         return None;
     }
-    median(d)
+    upper_median(d)
 }
 
 /// The tracked person as last seen.
@@ -209,17 +209,21 @@ impl<'a> State<'a> {
         time_s: f64,
         segments: &Segments,
     ) -> Option<f64> {
-        let reference: Vec<Option<f64>> = self.lengths.iter().map(|w| median(w.clone())).collect();
+        let reference: Vec<Option<f64>> = self
+            .lengths
+            .iter()
+            .map(|w| upper_median(w.clone()))
+            .collect();
         let ratios = reference
             .iter()
             .zip(segment_lengths(candidate, segments))
             .filter_map(|(r, c)| Some(c? / (*r)?))
             .collect();
-        let size = median(ratios)?;
+        let size = upper_median(ratios)?;
         if !(1.0 / SIZE_RATIO..=SIZE_RATIO).contains(&size) {
             return None;
         }
-        let chain = 3.0 * median(reference.into_iter().flatten().collect())?;
+        let chain = 3.0 * upper_median(reference.into_iter().flatten().collect())?;
         let allowed = chain * (JITTER + MAX_SPEED * (time_s - self.time_s).max(0.0));
         let cost = displacement(self.pose, candidate)? / allowed;
         (cost <= 1.0).then_some(cost)
