@@ -161,6 +161,11 @@ pub enum AnalysisError {
         link: LinkId,
         frame: usize,
     },
+    /// A link of a variation's chain (`variation::Variation::link_names`) of zero length.
+    ZeroChainLink {
+        link: &'static str,
+        frame: usize,
+    },
     /// The digitized lengths are not a human body's (a wrong unit or scale).
     Implausible(ImplausibleLengths),
     /// A subject's given link length contradicts the digitized one (beyond the ratio
@@ -171,6 +176,9 @@ pub enum AnalysisError {
         digitized_m: f64,
     },
     Segment(SegmentError),
+    /// The subject's table has no rows for the variation's chain.
+    Partition(crate::segments::PartitionError),
+    Chain(crate::chain::ChainError),
     Filter {
         coordinate: &'static str,
         error: FilterError,
@@ -218,7 +226,12 @@ impl fmt::Display for AnalysisError {
                 link.key(),
                 given_m / digitized_m
             ),
+            AnalysisError::ZeroChainLink { link, frame } => {
+                write!(f, "the {link} link has zero length at frame {frame}")
+            }
             AnalysisError::Segment(e) => write!(f, "{e}"),
+            AnalysisError::Partition(e) => write!(f, "{e}"),
+            AnalysisError::Chain(e) => write!(f, "{e}"),
             AnalysisError::Filter { coordinate, error } => {
                 write!(f, "cannot filter {coordinate}: {error}")
             }
@@ -400,23 +413,39 @@ fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
             postures: trial.postures.len(),
         });
     }
-    let n = trial.time_s.len();
+    validate_points(&trial.time_s, needed, &COORDINATE_NAMES, |frame, c| {
+        let j = trial.postures[frame].joints()[c / 2];
+        if c.is_multiple_of(2) {
+            j.x
+        } else {
+            j.y
+        }
+    })
+}
+
+/// Enough frames, every coordinate (`names[c]`, the value `coordinate(frame, c)`) finite,
+/// and the clock strictly increasing: one check for a chain of any number of links.
+pub(crate) fn validate_points(
+    time_s: &[f64],
+    needed: usize,
+    names: &[&'static str],
+    coordinate: impl Fn(usize, usize) -> f64,
+) -> Result<(), AnalysisError> {
+    let n = time_s.len();
     if n < needed {
         return Err(AnalysisError::TooFewFrames { frames: n, needed });
     }
-    for (frame, p) in trial.postures.iter().enumerate() {
-        for (j, v) in p.joints().iter().enumerate() {
-            for (c, x) in [(2 * j, v.x), (2 * j + 1, v.y)] {
-                if !x.is_finite() {
-                    return Err(AnalysisError::NotFinite {
-                        frame,
-                        coordinate: COORDINATE_NAMES[c],
-                    });
-                }
+    for frame in 0..n {
+        for (c, &name) in names.iter().enumerate() {
+            if !coordinate(frame, c).is_finite() {
+                return Err(AnalysisError::NotFinite {
+                    frame,
+                    coordinate: name,
+                });
             }
         }
     }
-    for (k, w) in trial.time_s.windows(2).enumerate() {
+    for (k, w) in time_s.windows(2).enumerate() {
         if !(w[1] > w[0]) || !w[1].is_finite() {
             return Err(AnalysisError::TimeNotIncreasing { frame: k + 1 });
         }
@@ -428,11 +457,25 @@ fn validate(trial: &Trial, needed: usize) -> Result<(), AnalysisError> {
 /// more than it from one frame to the next, are reported: rigid links do not stretch.
 pub const LENGTH_TOLERANCE: f64 = 0.10;
 
-fn length_warnings(link_lengths: &[[f64; 3]], medians: &[f64; 3], time_s: &[f64]) -> Vec<String> {
+fn length_warnings(link_lengths: &[Vec<f64>], medians: &[f64], time_s: &[f64]) -> Vec<String> {
+    let names: Vec<(&str, &str, &str)> = LinkId::ALL
+        .iter()
+        .map(|id| (id.key(), JOINT_NAMES[id.index()], JOINT_NAMES[id.index() + 1]))
+        .collect();
+    named_length_warnings(&names, link_lengths, medians, time_s)
+}
+
+/// The length warnings of links named `(link, proximal joint, distal joint)`, with one
+/// series of lengths per link.
+pub(crate) fn named_length_warnings(
+    names: &[(&str, &str, &str)],
+    link_lengths: &[Vec<f64>],
+    medians: &[f64],
+    time_s: &[f64],
+) -> Vec<String> {
     let mut out = Vec::new();
-    for id in LinkId::ALL {
-        let i = id.index();
-        let lengths: Vec<f64> = link_lengths.iter().map(|l| l[i]).collect();
+    for (i, &(link, a, b)) in names.iter().enumerate() {
+        let lengths = &link_lengths[i];
         let bad: Vec<usize> = (0..lengths.len())
             .filter(|&k| {
                 let off = (lengths[k] - medians[i]).abs() > LENGTH_TOLERANCE * medians[i];
@@ -442,10 +485,9 @@ fn length_warnings(link_lengths: &[[f64; 3]], medians: &[f64; 3], time_s: &[f64]
             })
             .collect();
         if let Some(&k) = bad.first() {
-            let (a, b) = (JOINT_NAMES[i], JOINT_NAMES[i + 1]);
             out.push(format!(
-                "{} length ({a} to {b}) departs from its median {:.3} m by more than {:.0} % in {} frame(s), first at frame {k} (t = {:.3} s, {:.3} m): digitizing error or swapped markers?",
-                id.key(), medians[i], 100.0 * LENGTH_TOLERANCE, bad.len(), time_s[k], lengths[k]
+                "{link} length ({a} to {b}) departs from its median {:.3} m by more than {:.0} % in {} frame(s), first at frame {k} (t = {:.3} s, {:.3} m): digitizing error or swapped markers?",
+                medians[i], 100.0 * LENGTH_TOLERANCE, bad.len(), time_s[k], lengths[k]
             ));
         }
     }
@@ -467,12 +509,29 @@ const SCALE_WINDOW_S: f64 = 0.5;
 /// of their medians over the smallest beyond 1 + [`SCALE_CHANGE_TOLERANCE`] is a warning
 /// naming both windows. Windows rather than a moving median: linear in the frames, for long
 /// trials at high rates and the uncertainty's many analyses.
-fn scale_warning(link_lengths: &[[f64; 3]], medians: &[f64; 3], time_s: &[f64]) -> Option<String> {
-    let n = link_lengths.len();
-    let size: Vec<f64> = link_lengths
-        .iter()
-        .map(|l| median((0..3).map(|i| l[i] / medians[i]).collect()))
+pub(crate) fn scale_warning(
+    link_lengths: &[Vec<f64>],
+    medians: &[f64],
+    time_s: &[f64],
+) -> Option<String> {
+    let n = time_s.len();
+    let size: Vec<f64> = (0..n)
+        .map(|k| {
+            median(
+                link_lengths
+                    .iter()
+                    .zip(medians)
+                    .map(|(l, m)| l[k] / m)
+                    .collect(),
+            )
+        })
         .collect();
+    let links = match link_lengths.len() {
+        3 => "three".to_string(),
+        4 => "four".to_string(),
+        5 => "five".to_string(),
+        n => n.to_string(),
+    };
     let duration_s = time_s[n - 1] - time_s[0];
     let count = ((duration_s / SCALE_WINDOW_S).round() as usize).clamp(1, n);
     let windows: Vec<(f64, usize, usize)> = (0..count)
@@ -492,7 +551,7 @@ fn scale_warning(link_lengths: &[[f64; 3]], medians: &[f64; 3], time_s: &[f64]) 
     let change = large.0 / small.0 - 1.0;
     (change > SCALE_CHANGE_TOLERANCE).then(|| {
         format!(
-            "the body's projected size changes by {:.0} % (all three links together: {:.2} of their medians over {:.3}-{:.3} s, {:.2} over {:.3}-{:.3} s): the gymnast moving toward or away from the camera, or a zoom? One scale turns the coordinates into metres, so lengths, the CM and the torques are off by up to that much in part of the trial",
+            "the body's projected size changes by {:.0} % (all {links} links together: {:.2} of their medians over {:.3}-{:.3} s, {:.2} over {:.3}-{:.3} s): the gymnast moving toward or away from the camera, or a zoom? One scale turns the coordinates into metres, so lengths, the CM and the torques are off by up to that much in part of the trial",
             100.0 * change,
             small.0,
             time_s[small.1],
@@ -510,15 +569,12 @@ fn scale_warning(link_lengths: &[[f64; 3]], medians: &[f64; 3], time_s: &[f64]) 
 pub const FACING_EVIDENCE_DEG: f64 = 45.0;
 
 /// What the data say about the facing: the most bent frame and its flexion (positive: legs
-/// in front for a gymnast facing +x), rad.
-fn hip_evidence(trial: &Trial) -> (usize, f64) {
-    trial
-        .postures
-        .iter()
-        .map(|p| {
-            let th = p.segment_angles();
+/// in front for a gymnast facing +x), rad, from the trunk's and the legs' segment angles.
+fn hip_evidence(trunk_and_legs_rad: impl Iterator<Item = (f64, f64)>) -> (usize, f64) {
+    trunk_and_legs_rad
+        .map(|(trunk, legs)| {
             // PI - hip angle, wrapped into (-PI, PI]: the flexion as seen facing +x.
-            let flexion = th[2] - th[1];
+            let flexion = legs - trunk;
             flexion - 2.0 * PI * ((flexion + PI) / (2.0 * PI)).floor()
         })
         .enumerate()
@@ -534,13 +590,18 @@ fn hip_evidence(trial: &Trial) -> (usize, f64) {
         )
 }
 
-/// Decides whether to mirror, with a note on the evidence.
-fn decide_facing(trial: &Trial, facing: Facing) -> (bool, String) {
+/// Decides whether to mirror, with a note on the evidence: the trunk's and the legs' segment
+/// angles of every frame, at `time_s`.
+pub(crate) fn decide_facing(
+    time_s: &[f64],
+    trunk_and_legs_rad: impl Iterator<Item = (f64, f64)>,
+    facing: Facing,
+) -> (bool, String) {
     match facing {
         Facing::PositiveX => (false, "facing +x, as given".into()),
         Facing::NegativeX => (true, "facing -x, as given: x was mirrored".into()),
         Facing::Auto => {
-            let (k, flexion) = hip_evidence(trial);
+            let (k, flexion) = hip_evidence(trunk_and_legs_rad);
             let deg = flexion.to_degrees();
             if deg.abs() >= FACING_EVIDENCE_DEG {
                 let mirrored = deg < 0.0;
@@ -551,7 +612,7 @@ fn decide_facing(trial: &Trial, facing: Facing) -> (bool, String) {
                         if mirrored { "-x" } else { "+x" },
                         deg.abs(),
                         if mirrored { "-x" } else { "+x" },
-                        trial.time_s[k]
+                        time_s[k]
                     ),
                 )
             } else {
@@ -626,6 +687,67 @@ fn check_subject_lengths(
     Ok(())
 }
 
+/// The warning of a mirrored trial.
+pub(crate) const MIRRORED_WARNING: &str = "the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame";
+
+/// The wrist's travel from its first position beyond 5 cm: the model pins it.
+pub(crate) fn wrist_travel_warning(wrist: impl Iterator<Item = Vec2> + Clone) -> Option<String> {
+    let first = wrist.clone().next()?;
+    let travel = wrist.map(|w| (w - first).norm()).fold(0.0, f64::max);
+    (travel > 0.05).then(|| {
+        format!(
+            "the wrist moves up to {:.1} cm from its first position; the model pins it to the bar",
+            100.0 * travel
+        )
+    })
+}
+
+/// Coordinate `x` (named `name`) low-passed as `choice` says (not `None`), with the cutoff
+/// used, Hz.
+pub(crate) fn low_pass(
+    x: &[f64],
+    name: &'static str,
+    choice: CutoffChoice,
+    sample_rate_hz: f64,
+) -> Result<(Vec<f64>, f64), AnalysisError> {
+    let err = |error| AnalysisError::Filter {
+        coordinate: name,
+        error,
+    };
+    let cutoff_hz = match choice {
+        CutoffChoice::Hz(hz) => hz,
+        _ => residual_analysis(x, sample_rate_hz).map_err(err)?.cutoff_hz,
+    };
+    Ok((
+        zero_lag_low_pass(x, cutoff_hz, sample_rate_hz).map_err(err)?,
+        cutoff_hz,
+    ))
+}
+
+/// The warnings the phases give: one per reason an event was not found (a trial that is no
+/// press misses all three for one), and a final position short of the handstand
+/// (`shoulder_at(fp)`, rad).
+pub(crate) fn phase_warnings(phases: &PhaseEvents, shoulder_at: impl Fn(usize) -> f64) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let mut reasons: Vec<(Vec<&str>, &str)> = Vec::new();
+    for (event, why) in &phases.not_found {
+        match reasons.iter_mut().find(|(_, w)| w == why) {
+            Some((events, _)) => events.push(event),
+            None => reasons.push((vec![event], why)),
+        }
+    }
+    for (events, why) in reasons {
+        warnings.push(format!("{} not found: {why}", events.join(", ")));
+    }
+    if let Some(s) = phases.fp.map(shoulder_at).filter(|&s| s < 0.75 * PI) {
+        warnings.push(format!(
+            "the shoulder angle at FP is only {:.0}°: the press may not reach the handstand",
+            s.to_degrees()
+        ));
+    }
+    warnings
+}
+
 /// Analyses one press (docs/MODEL.md §§2-7): filter, differentiate, inverse dynamics, CM,
 /// balance, planche normalization, phases.
 pub fn analyze(
@@ -681,9 +803,11 @@ fn analyze_with(
         MIN_FRAMES_FILTERED
     };
     validate(trial, needed)?;
-    let link_lengths: Vec<[f64; 3]> = trial.postures.iter().map(Posture::link_lengths).collect();
-    for (frame, l) in link_lengths.iter().enumerate() {
-        if let Some(id) = LinkId::ALL.into_iter().find(|id| l[id.index()] < 1e-9) {
+    let link_lengths: Vec<Vec<f64>> = (0..3)
+        .map(|i| trial.postures.iter().map(|p| p.link_lengths()[i]).collect())
+        .collect();
+    for id in LinkId::ALL {
+        if let Some(frame) = link_lengths[id.index()].iter().position(|&l| l < 1e-9) {
             return Err(AnalysisError::ZeroLengthLink { link: id, frame });
         }
     }
@@ -696,52 +820,35 @@ fn analyze_with(
     let time_s = &trial.time_s;
     let sample_rate_hz = (time_s.len() - 1) as f64 / (time_s[time_s.len() - 1] - time_s[0]);
 
-    let (mirrored, facing_note) = decide_facing(trial, opts.facing);
+    let (mirrored, facing_note) = decide_facing(
+        time_s,
+        trial.postures.iter().map(|p| {
+            let th = p.segment_angles();
+            (th[1], th[2])
+        }),
+        opts.facing,
+    );
     let mut data = trial.clone();
     if mirrored {
         data.postures.iter_mut().for_each(|p| *p = p.mirrored());
-        warnings.push("the gymnast faces -x in the data: x was mirrored (x -> -x) and all results are in the mirrored frame".into());
+        warnings.push(MIRRORED_WARNING.into());
     }
 
-    let measured_lengths_m = [0, 1, 2].map(|i| median(link_lengths.iter().map(|l| l[i]).collect()));
+    let measured_lengths_m = [0, 1, 2].map(|i| median(link_lengths[i].clone()));
     check_link_lengths(measured_lengths_m).map_err(AnalysisError::Implausible)?;
     check_subject_lengths(subject, &measured_lengths_m, &mut warnings)?;
     warnings.extend(length_warnings(&link_lengths, &measured_lengths_m, time_s));
     warnings.extend(scale_warning(&link_lengths, &measured_lengths_m, time_s));
-    let wrist_travel = data
-        .postures
-        .iter()
-        .map(|p| (p.wrist - data.postures[0].wrist).norm())
-        .fold(0.0, f64::max);
-    if wrist_travel > 0.05 {
-        warnings.push(format!(
-            "the wrist moves up to {:.1} cm from its first position; the model pins it to the bar",
-            100.0 * wrist_travel
-        ));
-    }
+    warnings.extend(wrist_travel_warning(data.postures.iter().map(|p| p.wrist)));
 
     let cutoff = match opts.cutoff {
         CutoffChoice::None => CutoffUsed::None,
         choice => {
             let mut chosen = [0.0; 8];
             for (c, slot) in chosen.iter_mut().enumerate() {
-                let err = |error| AnalysisError::Filter {
-                    coordinate: COORDINATE_NAMES[c],
-                    error,
-                };
-                let x = data.coordinate(c);
-                *slot = match choice {
-                    CutoffChoice::Hz(hz) => hz,
-                    _ => {
-                        residual_analysis(&x, sample_rate_hz)
-                            .map_err(err)?
-                            .cutoff_hz
-                    }
-                };
-                data.set_coordinate(
-                    c,
-                    &zero_lag_low_pass(&x, *slot, sample_rate_hz).map_err(err)?,
-                );
+                let x;
+                (x, *slot) = low_pass(&data.coordinate(c), COORDINATE_NAMES[c], choice, sample_rate_hz)?;
+                data.set_coordinate(c, &x);
             }
             match choice {
                 CutoffChoice::Hz(hz) => CutoffUsed::Hz(hz),
@@ -810,26 +917,7 @@ fn analyze_with(
     )
     .map_err(AnalysisError::Phase)?;
     let timing = timing(time_s, &phases);
-    // One warning per reason: a trial that is no press misses all three events for one.
-    let mut reasons: Vec<(Vec<&str>, &str)> = Vec::new();
-    for (event, why) in &phases.not_found {
-        match reasons.iter_mut().find(|(_, w)| w == why) {
-            Some((events, _)) => events.push(event),
-            None => reasons.push((vec![event], why)),
-        }
-    }
-    for (events, why) in reasons {
-        warnings.push(format!("{} not found: {why}", events.join(", ")));
-    }
-    if let Some(fp) = phases
-        .fp
-        .filter(|&fp| frames[fp].shoulder_angle_rad < 0.75 * PI)
-    {
-        warnings.push(format!(
-            "the shoulder angle at FP is only {:.0}°: the press may not reach the handstand",
-            frames[fp].shoulder_angle_rad.to_degrees()
-        ));
-    }
+    warnings.extend(phase_warnings(&phases, |fp| frames[fp].shoulder_angle_rad));
     Ok(Analysis {
         frames,
         model,
@@ -856,11 +944,17 @@ mod tests {
     fn lengths(
         size: impl Fn(usize) -> f64,
         trunk: impl Fn(usize) -> f64,
-    ) -> (Vec<[f64; 3]>, [f64; 3], Vec<f64>) {
-        let l: Vec<[f64; 3]> = (0..60)
-            .map(|k| [0.6 * size(k), 0.5 * size(k) * trunk(k), 0.9 * size(k)])
+    ) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
+        let l: Vec<Vec<f64>> = [0.6, 0.5, 0.9]
+            .iter()
+            .enumerate()
+            .map(|(i, base)| {
+                (0..60)
+                    .map(|k| base * size(k) * if i == 1 { trunk(k) } else { 1.0 })
+                    .collect()
+            })
             .collect();
-        let medians = [0, 1, 2].map(|i| median(l.iter().map(|x| x[i]).collect()));
+        let medians = l.iter().map(|x| median(x.clone())).collect();
         (l, medians, (0..60).map(|k| k as f64 / 30.0).collect())
     }
 

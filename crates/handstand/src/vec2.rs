@@ -47,6 +47,15 @@ impl Vec2 {
         Vec2::new(c * self.x - s * self.y, s * self.x + c * self.y)
     }
 
+    /// x for `axis` 0, y for 1.
+    pub fn coordinate(self, axis: usize) -> f64 {
+        if axis == 0 {
+            self.x
+        } else {
+            self.y
+        }
+    }
+
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite()
     }
