@@ -8,7 +8,8 @@ use clap::builder::PossibleValue;
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
 use handstand_io::formats::keypoints::Person;
-use handstand_io::formats::markers::{Calibration, HipMethod, Plane, Side};
+use handstand::variation::Variation;
+use handstand_io::formats::markers::{Calibration, HipMethod, Plane, Side, JOINTS};
 use handstand_io::read::{read_trial, Format as FileFormat, LoadedTrial, ReadOptions};
 use handstand_io::read::{read_video_keypoints, DEFAULT_MIN_CONFIDENCE};
 use handstand_io::Unit;
@@ -65,9 +66,32 @@ pub enum PlaneArg {
     Yz,
 }
 
+/// `--variation`: the press variations of `handstand::variation`, by their own names and
+/// descriptions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct VariationArg(pub Variation);
+
+impl ValueEnum for VariationArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        const ALL: [VariationArg; 2] = [VariationArg(Variation::Pike), VariationArg(Variation::BentArm)];
+        &ALL
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(PossibleValue::new(self.0.key()).help(self.0.describe()))
+    }
+}
+
 /// Options for reading trials in the formats people have.
 #[derive(Args, Debug, Clone)]
 pub struct InputArgs {
+    /// The press variation, and so the chain the trial is analysed on (docs/VARIATIONS.md).
+    /// bent-arm reads the elbow too: handstand CSV columns elbow_x and elbow_y, the elbow
+    /// keypoints of OpenPose, MediaPipe and video, an elbow marker (ELB, lateral epicondyle)
+    /// in TRC, C3D and Kinovea, or --markers elbow=NAME; e.g. --variation bent-arm.
+    #[arg(long, value_enum, default_value_t = VariationArg(Variation::Pike))]
+    pub variation: VariationArg,
+
     /// Input format.
     #[arg(long, value_enum, default_value_t = FormatArg(None))]
     pub format: FormatArg,
@@ -85,7 +109,8 @@ pub struct InputArgs {
     pub fps: Option<f64>,
 
     /// Marker names for the joints, e.g. wrist=LWrist,shoulder=LShoulder,hip=LHip,ankle=LAnkle
-    /// (markers, keypoints, trajectories); unnamed joints use the format's usual names.
+    /// (markers, keypoints, trajectories), and elbow=NAME for --variation bent-arm; unnamed
+    /// joints use the format's usual names.
     #[arg(long, value_parser = parse_markers)]
     pub markers: Option<MarkerNames>,
 
@@ -176,19 +201,19 @@ fn parse_shoulder_offset(s: &str) -> Result<f64, String> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct MarkerNames(pub [Option<String>; 4]);
+pub struct MarkerNames(pub [Option<String>; 5]);
 
 fn parse_markers(s: &str) -> Result<MarkerNames, String> {
-    let mut names: [Option<String>; 4] = Default::default();
+    let mut names: [Option<String>; 5] = Default::default();
     for part in s.split(',') {
         let (k, v) = part
             .split_once('=')
             .ok_or(format!("'{part}': give JOINT=NAME"))?;
-        let j = ["wrist", "shoulder", "hip", "ankle"]
+        let j = JOINTS
             .iter()
             .position(|j| j.eq_ignore_ascii_case(k.trim()))
             .ok_or(format!(
-                "'{k}' is not a joint: wrist, shoulder, hip or ankle"
+                "'{k}' is not a joint: wrist, shoulder, hip, ankle or elbow"
             ))?;
         names[j] = Some(v.trim().to_string());
     }
@@ -304,6 +329,7 @@ impl InputArgs {
             }),
             fps: self.fps,
             markers: self.markers.clone().map(|m| m.0).unwrap_or_default(),
+            elbow: self.variation.0.joint_index("elbow").is_some(),
             side: self.side.map(|s| match s {
                 SideArg::Right => Side::Right,
                 SideArg::Left => Side::Left,

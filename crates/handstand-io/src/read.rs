@@ -26,12 +26,13 @@ use crate::formats::keypoints::{
 };
 use crate::formats::markers::{
     hampel, measure_static, repair_side_swaps, to_trial, Calibration, HipMethod, MarkerOptions,
-    MarkerSet, Plane, Side, StaticMeasures,
+    MarkerSet, Plane, Side, StaticMeasures, ELBOW, JOINTS,
 };
 use crate::formats::{c3d, kinovea, trc};
 use crate::trial_csv::{parse_trial_csv, JOINT_COLUMNS};
 use handstand::analysis::{Trial, COORDINATE_NAMES};
-use handstand::clock::{regularize, Clock};
+use handstand::clock::{regularize, resample_uniform, Clock};
+use handstand::vec2::Vec2;
 use handstand::gaps::{fill_gaps, GapError, DEFAULT_MAX_GAP_FRAMES};
 use handstand::plausibility::check_link_lengths;
 use handstand::statistics::{median, upper_median};
@@ -114,6 +115,8 @@ pub fn count_filled_gaps(filled: &[FilledRun]) -> FilledGaps {
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedTrial {
     pub trial: Trial,
+    /// The elbow of every frame, m, when `ReadOptions::elbow` asked for it.
+    pub elbow: Option<Vec<Vec2>>,
     /// Where each frame came from, for errors that the analysis finds later.
     pub locations: Vec<Location>,
     pub filled: Vec<FilledRun>,
@@ -197,8 +200,10 @@ pub struct ReadOptions {
     pub units: Option<Unit>,
     /// Frame rate, frames/s, for inputs without times.
     pub fps: Option<f64>,
-    /// Marker names per joint (wrist, shoulder, hip, ankle).
-    pub markers: [Option<String>; 4],
+    /// Marker names per joint (wrist, shoulder, hip, ankle, elbow).
+    pub markers: [Option<String>; 5],
+    /// Read the elbow too (the bent-arm variation's chain has it): `LoadedTrial::elbow`.
+    pub elbow: bool,
     pub side: Option<Side>,
     pub plane: Option<Plane>,
     pub calibration: Calibration,
@@ -225,6 +230,7 @@ impl Default for ReadOptions {
             units: None,
             fps: None,
             markers: Default::default(),
+            elbow: false,
             side: None,
             plane: None,
             calibration: Calibration::FileUnits,
@@ -626,6 +632,7 @@ pub fn preprocess(
     }
     let mut marker_opts = MarkerOptions {
         names: o.markers.clone(),
+        elbow: o.elbow,
         side: match (o.side, set.preferred_side.take()) {
             (Some(side), _) => side,
             (None, Some((side, why))) => {
@@ -650,6 +657,9 @@ pub fn preprocess(
         for (slot, joint) in marker_opts.names.iter_mut().zip(JOINT_COLUMNS) {
             slot.get_or_insert_with(|| joint.to_string());
         }
+        if o.elbow {
+            marker_opts.names[ELBOW].get_or_insert_with(|| JOINTS[ELBOW].to_string());
+        }
     }
     let (mut trial, conversion) = to_trial(&set, &marker_opts).map_err(|e| {
         let err = InputError::new(path, e.message);
@@ -667,6 +677,9 @@ pub fn preprocess(
             conversion.markers[3]
         ));
     }
+    if let Some(elbow) = conversion.elbow_marker.as_ref().filter(|_| format != Format::Csv || o.markers[ELBOW].is_some()) {
+        notes.push(format!("markers: elbow = {elbow}"));
+    }
     notes.extend(conversion.notes);
     // 4. Plausibility.
     check_link_lengths(median_link_lengths(&trial)).map_err(|e| {
@@ -678,14 +691,42 @@ pub fn preprocess(
         };
         InputError::new(path, e.to_string()).with_hint(hint)
     })?;
-    let column_of = |c: usize| {
-        conversion.indices[c / 2]
+    // The coordinates, each with its marker and its column in the file: the joints'
+    // (`COORDINATE_NAMES`), then the elbow's where it is read.
+    let column = |indices: &[usize], axis: usize| {
+        indices
             .first()
             .and_then(|&m| set.columns.get(m).cloned().flatten())
-            .map(|cols| cols[c % 2].clone())
+            .map(|cols| cols[axis].clone())
     };
-    for (c, name) in COORDINATE_NAMES.iter().enumerate() {
-        let x = trial.coordinate(c);
+    let mut elbow = conversion.elbow.clone();
+    let mut series: Vec<Coordinate> = COORDINATE_NAMES
+        .iter()
+        .enumerate()
+        .map(|(c, &name)| Coordinate {
+            name,
+            values: trial.coordinate(c),
+            marker: &conversion.markers[c / 2],
+            column: column(&conversion.indices[c / 2], c % 2),
+        })
+        .collect();
+    if let (Some(e), Some(marker)) = (&elbow, &conversion.elbow_marker) {
+        for (axis, name) in ["elbow_x", "elbow_y"].into_iter().enumerate() {
+            series.push(Coordinate {
+                name,
+                values: e.iter().map(|p| p.coordinate(axis)).collect(),
+                marker,
+                column: column(&conversion.elbow_indices, axis),
+            });
+        }
+    }
+    for Coordinate {
+        name,
+        values: x,
+        column,
+        ..
+    } in &series
+    {
         if let Some(k) = x.iter().position(|v| v.abs() > LARGEST_COORDINATE_M) {
             let err = set.locations[k].place(InputError::new(
                 path,
@@ -694,18 +735,23 @@ pub fn preprocess(
                     x[k]
                 ),
             ));
-            return Err(match (column_of(c), set.locations[k]) {
-                (Some((col, header)), Location::Line(_)) => err.at_column(col, &header),
+            return Err(match (column, set.locations[k]) {
+                (Some((col, header)), Location::Line(_)) => err.at_column(*col, header),
                 _ => err,
             });
         }
     }
     // 5-6. Outliers and gaps.
     let mut filled = Vec::new();
-    for (c, name) in COORDINATE_NAMES.iter().enumerate() {
-        let mut x = trial.coordinate(c);
+    for Coordinate {
+        name,
+        values: x,
+        marker,
+        column,
+    } in &mut series
+    {
         if let Some((half, sigmas)) = o.hampel {
-            let removed = hampel(&mut x, half, sigmas, HAMPEL_FLOOR_M);
+            let removed = hampel(x, half, sigmas, HAMPEL_FLOOR_M);
             if !removed.is_empty() {
                 notes.push(format!(
                     "{name}: {} outlier(s) removed by the Hampel filter ({})",
@@ -718,29 +764,54 @@ pub fn preprocess(
                 ));
             }
         }
-        let marker = &conversion.markers[c / 2];
-        let column = column_of(c);
-        let gaps = fill_gaps(&trial.time_s, &mut x, o.max_gap_frames)
+        let gaps = fill_gaps(&trial.time_s, x, o.max_gap_frames)
             .map_err(|e| gap_error(path, name, marker, column.as_ref(), &set.locations, e))?;
         filled.extend(gaps.into_iter().map(|g| FilledRun {
-            coordinate: COORDINATE_NAMES[c],
+            coordinate: name,
             first_frame: g.start,
             frames: g.len,
             first_location: set.locations[g.start],
         }));
-        trial.set_coordinate(c, &x);
+    }
+    for (c, coordinate) in series.iter().take(COORDINATE_NAMES.len()).enumerate() {
+        trial.set_coordinate(c, &coordinate.values);
+    }
+    if let Some(e) = &mut elbow {
+        let (x, y) = (&series[COORDINATE_NAMES.len()], &series[COORDINATE_NAMES.len() + 1]);
+        for (k, p) in e.iter_mut().enumerate() {
+            *p = Vec2::new(x.values[k], y.values[k]);
+        }
     }
     // 7. Irregular clocks.
     if irregular {
+        let times = trial.time_s.clone();
         trial = trial.resampled_uniformly();
+        if let Some(e) = &mut elbow {
+            let xy: Vec<Vec<f64>> = (0..2)
+                .map(|axis| e.iter().map(|p| p.coordinate(axis)).collect())
+                .collect();
+            let (_, resampled) = resample_uniform(&times, &xy);
+            *e = (0..e.len())
+                .map(|k| Vec2::new(resampled[0][k], resampled[1][k]))
+                .collect();
+        }
     }
     Ok(LoadedTrial {
         trial,
+        elbow,
         locations: set.locations,
         filled,
         notes,
         metres_per_unit: conversion.metres_per_unit,
     })
+}
+
+/// One coordinate of the trial on its way through outliers and gaps.
+struct Coordinate<'a> {
+    name: &'static str,
+    values: Vec<f64>,
+    marker: &'a str,
+    column: Option<(usize, String)>,
 }
 
 /// The median over the frames of each link's digitized length (`statistics::median`, as

@@ -222,6 +222,104 @@ impl ChainAnalysis {
             .map(|f| f.cm.x.abs())
             .fold(0.0, f64::max)
     }
+
+    /// The press as the three-link model states it, for what every variation reports alike
+    /// (the summary's balance, peaks, phases and Table 1 and 2): the wrist, shoulder, hip
+    /// and ankle; θ1, ω1, α1 of the link on the wrist and those of the trunk and the legs;
+    /// the shoulder and hip angles; the CM, balance angle and the loads at the wrist,
+    /// shoulder and hip, all as the chain has them. The arms between the wrist and the
+    /// shoulder are lumped into one link held straight (masses summed, the CM and the
+    /// moment of inertia by parallel axes), which only the body's mass and the arms'
+    /// `segments` entry read. For [`Variation::Pike`] it is `analysis::analyze`'s analysis.
+    pub fn three_link_view(&self) -> crate::analysis::Analysis {
+        use crate::analysis::{Analysis, CutoffUsed, Frame};
+        use crate::posture::Posture;
+        use crate::segments::{BodyModel, Link};
+        let v = self.variation;
+        let index = |name: &str| v.joint_index(name).expect("every chain has it");
+        let (shoulder, hip, ankle) = (index("shoulder"), index("hip"), index("ankle"));
+        let links = self.chain.links();
+        let arms = &links[..shoulder];
+        let mass_kg: f64 = arms.iter().map(|l| l.mass_kg).sum();
+        let mut reach_m = 0.0;
+        let placed: Vec<(f64, &Link)> = arms
+            .iter()
+            .map(|l| {
+                let at = reach_m + l.com_m;
+                reach_m += l.length_m;
+                (at, l)
+            })
+            .collect();
+        let com_m = placed.iter().map(|(at, l)| at * l.mass_kg).sum::<f64>() / mass_kg;
+        let inertia_kgm2 = placed
+            .iter()
+            .map(|(at, l)| l.inertia_kgm2 + l.mass_kg * (at - com_m).powi(2))
+            .sum();
+        let model = BodyModel {
+            links: [
+                Link {
+                    mass_kg,
+                    length_m: reach_m,
+                    com_m,
+                    inertia_kgm2,
+                },
+                links[hip - 1],
+                links[hip],
+            ],
+        };
+        let three = |x: &[f64]| [x[0], x[hip - 1], x[hip]];
+        let frames = self
+            .frames
+            .iter()
+            .map(|f| {
+                let j = &f.joints;
+                Frame {
+                    time_s: f.time_s,
+                    posture: Posture::from_joints([j[0], j[shoulder], j[hip], j[ankle]]),
+                    theta_rad: three(&f.theta_rad),
+                    omega_rad_s: three(&f.omega_rad_s),
+                    alpha_rad_s2: three(&f.alpha_rad_s2),
+                    shoulder_angle_rad: f.joint_angles_rad[shoulder - 1],
+                    hip_angle_rad: f.joint_angles_rad[hip - 1],
+                    cm: f.cm,
+                    cm_angle_rad: f.cm_angle_rad,
+                    loads: [f.loads[0], f.loads[shoulder], f.loads[hip]],
+                    shoulder_pct_planche: f.pct_planche[shoulder - 1],
+                    balance_theta1_rad: f.balance_theta1_rad,
+                }
+            })
+            .collect();
+        let coordinates: Vec<usize> = [0, shoulder, hip, ankle]
+            .iter()
+            .flat_map(|&j| [2 * j, 2 * j + 1])
+            .collect();
+        let measured = &self.measured_lengths_m;
+        Analysis {
+            frames,
+            model,
+            table_name: self.table_name.clone(),
+            sample_rate_hz: self.sample_rate_hz,
+            cutoff: match &self.cutoff {
+                ChainCutoff::None => CutoffUsed::None,
+                ChainCutoff::Hz(hz) => CutoffUsed::Hz(*hz),
+                ChainCutoff::PerCoordinate(c) => {
+                    CutoffUsed::PerCoordinate(std::array::from_fn(|k| c[coordinates[k]]))
+                }
+            },
+            mirrored: self.mirrored,
+            facing_note: self.facing_note.clone(),
+            planche_torque_nm: self.planche_torque_nm[shoulder - 1],
+            phases: self.phases.clone(),
+            timing: self.timing,
+            measured_lengths_m: [
+                measured[..shoulder].iter().sum(),
+                measured[hip - 1],
+                measured[hip],
+            ],
+            warnings: self.warnings.clone(),
+            apparatus: self.apparatus,
+        }
+    }
 }
 
 /// The trial on a uniform clock: as given when its steps agree to 1e-9, else resampled onto
@@ -593,6 +691,13 @@ mod tests {
         assert_eq!(chain.torque_impulse_nms(SHOULDER), three.shoulder_impulse_nms());
         assert_eq!(chain.peak_bar_force(), three.peak_bar_force());
         assert_eq!(chain.max_cm_horizontal_m(), three.max_cm_horizontal_m());
+        let mut view = chain.three_link_view();
+        // The CM is summed in another order (below 1e-15 m), the rest is the same numbers.
+        for (v, f) in view.frames.iter_mut().zip(&three.frames) {
+            assert!(close(v.cm.x, f.cm.x, 1.0) && close(v.cm_angle_rad, f.cm_angle_rad, 1.0));
+            (v.cm, v.cm_angle_rad, v.balance_theta1_rad) = (f.cm, f.cm_angle_rad, f.balance_theta1_rad);
+        }
+        assert_eq!(view, three);
     }
 
     #[test]
@@ -637,6 +742,18 @@ mod tests {
         // The forearms and upper arms weigh what Dempster's arms do.
         let arms = bent.chain.links()[0].mass_kg + bent.chain.links()[1].mass_kg;
         assert!((arms - three.model.links[WRIST].mass_kg).abs() < 1e-9);
+        // The view lumps the arms straight: Dempster's forearm-and-hand and upper-arm rows
+        // put together give his whole arm's CM and radius of gyration to within 3 % of the
+        // arm (docs/SEGMENTS.md).
+        let view = bent.three_link_view();
+        let (lumped, dempster_arms) = (view.model.links[WRIST], three.model.links[WRIST]);
+        assert!((lumped.length_m - 0.6).abs() < 1e-9);
+        assert!((lumped.com_m - dempster_arms.com_m * 0.6 / dempster_arms.length_m).abs() < 0.03 * 0.6);
+        assert_eq!(view.model.links[1..], three.model.links[1..]);
+        assert_eq!(view.frames[40].loads[SHOULDER], bent.frames[40].loads[2]);
+        assert_eq!(view.frames[40].theta_rad[0], bent.frames[40].theta_rad[0]);
+        assert_eq!(view.frames[40].shoulder_angle_rad, bent.frames[40].joint_angles_rad[1]);
+        assert_eq!(view.measured_lengths_m[0], lengths[0] + lengths[1]);
     }
 
     #[test]

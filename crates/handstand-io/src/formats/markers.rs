@@ -59,8 +59,12 @@ impl From<&str> for MarkerError {
     }
 }
 
-/// The joints of the model, in chain order.
-pub const JOINTS: [&str; 4] = ["wrist", "shoulder", "hip", "ankle"];
+/// The joints of the three-link model, in chain order, then the elbow, which the bent-arm
+/// variation reads too (`MarkerOptions::elbow`).
+pub const JOINTS: [&str; 5] = ["wrist", "shoulder", "hip", "ankle", "elbow"];
+
+/// The index of the elbow in [`JOINTS`].
+pub const ELBOW: usize = 4;
 
 /// Which body side to follow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -102,8 +106,11 @@ pub enum Calibration {
 /// Everything that chooses the trial in a marker set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MarkerOptions {
-    /// Explicit names per joint (wrist, shoulder, hip, ankle); None: the format's defaults.
-    pub names: [Option<String>; 4],
+    /// Explicit names per joint (wrist, shoulder, hip, ankle, elbow); None: the format's
+    /// defaults.
+    pub names: [Option<String>; 5],
+    /// Whether the elbow is read too (a variation whose chain has it).
+    pub elbow: bool,
     pub side: Side,
     pub plane: Plane,
     pub calibration: Calibration,
@@ -178,7 +185,8 @@ pub fn measure_static(set: &MarkerSet) -> StaticMeasures {
 impl Default for MarkerOptions {
     fn default() -> Self {
         MarkerOptions {
-            names: [None, None, None, None],
+            names: Default::default(),
+            elbow: false,
             side: Side::Right,
             plane: Plane::Auto,
             calibration: Calibration::FileUnits,
@@ -207,7 +215,8 @@ fn joint_words(joint: usize) -> &'static [&'static str] {
         0 => &["wrist", "handgelenk"],
         1 => &["shoulder", "schulter"],
         2 => &["hip", "hüfte", "huefte"],
-        _ => &["ankle", "knöchel", "knoechel"],
+        3 => &["ankle", "knöchel", "knoechel"],
+        _ => &["elbow", "ellenbogen"],
     }
 }
 
@@ -244,7 +253,8 @@ fn landmarks_of(joint: usize) -> &'static [Landmark] {
         0 => &[WristJoint, WristA, WristB, WristMarker],
         1 => &[ShoulderJoint, Acromion],
         2 => &[HipJoint, Asis, Psis, Trochanter],
-        _ => &[AnkleJoint, LateralMalleolus, MedialMalleolus],
+        3 => &[AnkleJoint, LateralMalleolus, MedialMalleolus],
+        _ => &[ElbowJoint, LateralEpicondyle, MedialEpicondyle],
     }
 }
 
@@ -592,6 +602,18 @@ fn find_in(
                 None => Ok(None),
             }
         }
+        ELBOW => {
+            if let Some(m) = one(ElbowJoint, left)? {
+                return found(JointSource::Marker(m), label(set, m), None);
+            }
+            across(
+                one(LateralEpicondyle, left)?,
+                one(MedialEpicondyle, left)?,
+                &|m| {
+                    format!("elbow: the epicondyle marker {m} taken as the joint centre (the centre lies medial of the lateral epicondyle, across the sagittal plane, which the projection drops)")
+                },
+            )
+        }
         _ => {
             if let Some(m) = one(AnkleJoint, left)? {
                 return found(JointSource::Marker(m), label(set, m), None);
@@ -631,6 +653,8 @@ fn find(
 #[derive(Clone, Debug, PartialEq)]
 pub struct Resolved {
     pub joints: [Vec<FoundJoint>; 4],
+    /// The elbow's sources, when `MarkerOptions::elbow` asks for it (empty otherwise).
+    pub elbow: Vec<FoundJoint>,
     /// The name of the recognised marker set.
     pub marker_set: Option<&'static str>,
     pub notes: Vec<String>,
@@ -663,7 +687,8 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<Resolved, Marker
         Side::Left => &[true],
         Side::Mean => &[true, false],
     };
-    let mut joints: [Vec<FoundJoint>; 4] = Default::default();
+    let wanted = if opts.elbow { JOINTS.len() } else { 4 };
+    let mut joints: Vec<Vec<FoundJoint>> = vec![Vec::new(); wanted];
     let mut notes = Vec::new();
     let mut missing: Vec<String> = Vec::new();
     for (j, slot) in joints.iter_mut().enumerate() {
@@ -694,12 +719,15 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<Resolved, Marker
             }
         }
     }
-    if let Some(first) = (0..4).find(|&j| {
+    if let Some(first) = (0..wanted).find(|&j| {
         joints[j].len() < sides.len() && opts.names[j].is_none() && unsided(set, j).is_none()
     }) {
         let e_g = |left: bool| -> String {
             let s = if left { "L" } else { "R" };
-            format!("{s}Wrist, {s}Shoulder, {s}Hip, {s}Ankle, or a marker set's {s}WRA + {s}WRB, {s}SHO, RASI + LASI + SACR, {s}ANK")
+            match first {
+                ELBOW => format!("{s}Elbow, or a marker set's {s}ELB (lateral epicondyle)"),
+                _ => format!("{s}Wrist, {s}Shoulder, {s}Hip, {s}Ankle, or a marker set's {s}WRA + {s}WRB, {s}SHO, RASI + LASI + SACR, {s}ANK"),
+            }
         };
         return Err(MarkerError {
             message: format!(
@@ -716,8 +744,14 @@ pub fn resolve(set: &MarkerSet, opts: &MarkerOptions) -> Result<Resolved, Marker
         notes.insert(0, format!("marker set: {} ({})", def.name, def.source));
     }
     notes.extend(joints.iter().flatten().filter_map(|f| f.note.clone()));
+    let elbow = if opts.elbow {
+        joints.pop().expect("the elbow was wanted")
+    } else {
+        Vec::new()
+    };
     Ok(Resolved {
-        joints,
+        joints: joints.try_into().expect("four joints"),
+        elbow,
         marker_set: recognised.map(|d| d.name),
         notes,
     })
@@ -742,6 +776,11 @@ pub struct Conversion {
     pub plane: Option<&'static str>,
     pub metres_per_unit: f64,
     pub notes: Vec<String>,
+    /// The elbow of every frame, m, as the joints are (when `MarkerOptions::elbow` asked),
+    /// with its markers as `markers` names them and their indices.
+    pub elbow: Option<Vec<Vec2>>,
+    pub elbow_marker: Option<String>,
+    pub elbow_indices: Vec<usize>,
 }
 
 fn plane_axes(p: Plane) -> (usize, usize, &'static str) {
@@ -781,13 +820,14 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
     let mpu = set.metres_per_unit.unwrap_or(1.0);
     // The mean over the sides used (one, or two for `Side::Mean`), without allocating: a
     // file may have hundreds of thousands of frames.
-    let at = |j: usize, f: usize, hip: P3| -> P3 {
-        let n = resolved.joints[j].len() as f64;
-        resolved.joints[j].iter().fold([0.0; 3], |acc, found| {
+    let at_sources = |sources: &[FoundJoint], f: usize, hip: P3| -> P3 {
+        let n = sources.len() as f64;
+        sources.iter().fold([0.0; 3], |acc, found| {
             let p = found.source.point(set, f, mpu, hip);
             [0, 1, 2].map(|k| acc[k] + p[k] / n)
         })
     };
+    let at = |j: usize, f: usize, hip: P3| at_sources(&resolved.joints[j], f, hip);
     // The hips first: the shoulder centre is found towards them.
     let hips: Vec<P3> = (0..frames).map(|f| at(2, f, [f64::NAN; 3])).collect();
     let joint_xyz: Vec<Vec<P3>> = (0..4)
@@ -858,13 +898,22 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
     let postures = (0..frames)
         .map(|f| Posture::from_joints([0, 1, 2, 3].map(|j| planar[j][f] * metres_per_unit)))
         .collect();
-    let markers = resolved.joints.clone().map(|found| {
+    let elbow = (!resolved.elbow.is_empty()).then(|| {
+        (0..frames)
+            .map(|f| {
+                let p = at_sources(&resolved.elbow, f, hips[f]);
+                Vec2::new(p[h], flip * p[v]) * metres_per_unit
+            })
+            .collect()
+    });
+    let how = |found: &[FoundJoint]| {
         found
             .iter()
             .map(|f| f.how.clone())
             .collect::<Vec<_>>()
             .join(" + ")
-    });
+    };
+    let markers = resolved.joints.clone().map(|found| how(&found));
     let indices = resolved
         .joints
         .clone()
@@ -880,6 +929,13 @@ pub fn to_trial(set: &MarkerSet, opts: &MarkerOptions) -> Result<(Trial, Convers
             plane: plane_name,
             metres_per_unit,
             notes,
+            elbow_marker: elbow.as_ref().map(|_| how(&resolved.elbow)),
+            elbow_indices: resolved
+                .elbow
+                .iter()
+                .flat_map(|f| f.source.markers())
+                .collect(),
+            elbow,
         },
     ))
 }
