@@ -2,7 +2,7 @@
 
 use crate::error::{io_error, Error, Usage};
 use crate::input::InputArgs;
-use crate::outputs::{write_outputs_with_bands, write_text};
+use crate::outputs::{write_chain_outputs, write_outputs_with_bands, write_text};
 use crate::progress::{Progress, Silent, Steps};
 use crate::source::{expand, folder_names, Source};
 use crate::staging::stage;
@@ -10,6 +10,7 @@ use clap::{Args, ValueEnum};
 use handstand::analysis::{Analysis, AnalysisOptions, CutoffChoice, Facing};
 use handstand::gaps::DEFAULT_MAX_GAP_FRAMES;
 use handstand::phases::PhaseOptions;
+use handstand::variation::Variation;
 use handstand::uncertainty::{assess, NoiseModel, UncertaintyOptions, DEFAULT_CUTOFF_SD_HZ};
 use handstand_io::output::TrialRow;
 use handstand_io::subject_toml::{read_subject, LoadedSubject};
@@ -283,9 +284,27 @@ fn analyze_one(
     batch: bool,
     progress: &dyn Progress,
 ) -> Result<(Analysis, Summary), Error> {
+    let variation = args.input.formats.variation.0;
+    if variation != Variation::Pike && (args.uncertainty.uncertainty.is_some() || args.sto || args.trc) {
+        return Err(Usage::says("")
+            .option("uncertainty")
+            .text(", ")
+            .option("sto")
+            .text(" and ")
+            .option("trc")
+            .text(format!(
+                " are for the pike press: they state the three-link model, which the {variation} press is not"
+            ))
+            .into());
+    }
     let subject = subject_for(trial, args, batch)?;
     let source = Source::read(trial, &args.input, subject, Some(dir), progress)?;
     let opts = args.input.analysis_options();
+    if variation != Variation::Pike {
+        let chain = source.analyze_chain(variation, &opts)?;
+        let s = write_chain_outputs(dir, &chain, &source.context())?;
+        return Ok((chain.three_link_view(), s));
+    }
     let a = source.analyze(&opts)?;
     let bands = args
         .uncertainty

@@ -3,10 +3,14 @@
 
 use crate::error::{io_error, Error};
 use handstand::analysis::Analysis;
+use handstand::chain_analysis::ChainAnalysis;
+use handstand_io::chain_columns::write_chain_timeseries;
 use handstand::uncertainty::Uncertainty;
 use handstand_io::columns::ExtraColumn;
 use handstand_io::output::write_timeseries_with_bands;
-use handstand_io::summary::{summary, uncertainty_summary, Summary, SummaryContext};
+use handstand_io::summary::{
+    chain_summary, summary, uncertainty_summary, Summary, SummaryContext,
+};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -48,6 +52,20 @@ pub fn write_outputs_with_bands(
 ) -> Result<Summary, Error> {
     write_timeseries(dir, a, bands, &[])?;
     let s = summary_with_bands(a, ctx, bands);
+    write_summary(&dir.join("summary.json"), &s)?;
+    Ok(s)
+}
+
+/// Writes timeseries.csv and summary.json of an analysis on a variation's chain into `dir`
+/// (`handstand_io::chain_columns`, `handstand_io::summary::chain_summary`).
+pub fn write_chain_outputs(
+    dir: &Path,
+    a: &ChainAnalysis,
+    ctx: &SummaryContext,
+) -> Result<Summary, Error> {
+    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, "create the output folder", e))?;
+    write_file(&dir.join("timeseries.csv"), |w| write_chain_timeseries(w, a))?;
+    let s = chain_summary(a, ctx);
     write_summary(&dir.join("summary.json"), &s)?;
     Ok(s)
 }

@@ -9,6 +9,8 @@ use crate::input::load_trial_and_video;
 use crate::progress::Progress;
 use crate::video::VideoSource;
 use handstand::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions};
+use handstand::chain_analysis::{analyze_chain, ChainAnalysis, ChainTrial};
+use handstand::variation::Variation;
 use handstand::plausibility::stature_disagreements;
 use handstand_io::read::{
     count_filled_gaps, median_link_lengths, preprocess, Format, LoadedTrial, ReadOptions,
@@ -91,6 +93,33 @@ impl Source {
             .map_err(|e| self.placed(e))
     }
 
+    /// The analysis of the trial on the chain of `variation`
+    /// (`handstand::chain_analysis::analyze_chain`), on its apparatus; errors placed in the
+    /// file. The trial must have been read for that variation (`InputArgs::variation`), so
+    /// that it has the variation's joints.
+    pub fn analyze_chain(
+        &self,
+        variation: Variation,
+        opts: &AnalysisOptions,
+    ) -> Result<ChainAnalysis, Error> {
+        let apparatus = handstand_io::apparatus::of_trial(&self.file, &self.subject)?;
+        let trial = match (variation.joint_index("elbow"), &self.loaded.elbow) {
+            (None, _) => ChainTrial::from_trial(&self.loaded.trial),
+            (Some(_), Some(elbow)) => ChainTrial::with_elbow(&self.loaded.trial, elbow),
+            (Some(_), None) => {
+                return Err(Error::Refused {
+                    place: self.file.display().to_string(),
+                    reason: format!(
+                        "the {variation} press needs the elbow, and the trial was read without it"
+                    ),
+                })
+            }
+        };
+        analyze_chain(&trial, variation, &self.subject.subject, opts)
+            .map(|a| a.on_apparatus(apparatus))
+            .map_err(|e| self.placed(e))
+    }
+
     /// An analysis error placed where it is (`placed`).
     pub fn placed(&self, e: AnalysisError) -> Error {
         placed(&self.file, &self.loaded, &self.subject, e)
@@ -119,7 +148,8 @@ pub fn placed(
     let (place, note) = match &error {
         AnalysisError::NotFinite { frame, .. }
         | AnalysisError::TimeNotIncreasing { frame }
-        | AnalysisError::ZeroLengthLink { frame, .. } => (at(*frame), None),
+        | AnalysisError::ZeroLengthLink { frame, .. }
+        | AnalysisError::ZeroChainLink { frame, .. } => (at(*frame), None),
         AnalysisError::Segment(_) | AnalysisError::SubjectLength { .. } => (
             subject.file.display().to_string(),
             Some(format!(

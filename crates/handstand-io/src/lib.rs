@@ -3,6 +3,7 @@
 
 pub mod apparatus;
 pub mod capacity_toml;
+pub mod chain_columns;
 pub mod columns;
 pub mod csv_table;
 pub mod error;

@@ -7,6 +7,8 @@
 //! before and after the types existed compare equal line by line.
 
 use handstand::analysis::{Analysis, CutoffUsed, COORDINATE_NAMES};
+use handstand::chain_analysis::{coordinate_names, ChainAnalysis, ChainCutoff};
+use handstand::variation::Variation;
 use handstand::inverse_dynamics::SHOULDER;
 use handstand::optimal_press::{
     GhjfShare, OptimalPress, PressProblem, REFINEMENT_TOLERANCE, STARTS_AGREE,
@@ -47,6 +49,9 @@ pub struct Summary {
     pub body_mass_kg: f64,
     /// Null without filtering.
     pub cutoff_hz: Option<Cutoff>,
+    /// The bent-arm press's elbow (`--variation bent-arm`); absent for the pike press.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elbow: Option<ElbowSummary>,
     pub facing: String,
     pub filled_gaps: Vec<String>,
     pub frames: usize,
@@ -73,7 +78,9 @@ pub struct Summary {
     pub phases_not_found: NotFound,
     pub planche_torque_Nm: f64,
     pub sample_rate_hz: f64,
-    pub segments: PerLink<SegmentSummary>,
+    /// One entry per link of the variation's chain, by its name (`arms`, `trunk`, `legs`; a
+    /// bent-arm press's `forearms`, `upper_arms`, `trunk`, `legs`).
+    pub segments: BTreeMap<String, SegmentSummary>,
     pub shoulder_impulse_Nms: f64,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub simulation: Option<SimulationSummary>,
@@ -86,7 +93,33 @@ pub struct Summary {
     pub table2: Table2,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub uncertainty: Option<UncertaintySummary>,
+    /// The press variation, where it is not the paper's pike press.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub variation: Option<String>,
     pub warnings: Vec<String>,
+}
+
+/// The elbow of a bent-arm press: its greatest flexion (the variation's own event), its
+/// torque's peak and impulse over the movement, and the planche-style reference torque of
+/// the elbow (docs/CHAIN.md).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(non_snake_case)]
+pub struct ElbowSummary {
+    pub greatest_flexion: Option<ElbowFlexion>,
+    pub impulse_Nms: f64,
+    pub peak_pct_planche: f64,
+    pub peak_time_s: f64,
+    pub peak_torque_Nm: f64,
+    /// The elbow torque that holds the body horizontal beyond the elbows, N m.
+    pub planche_torque_Nm: f64,
+}
+
+/// The frame where the elbow is most bent between IP and FP.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ElbowFlexion {
+    pub elbow_angle_deg: f64,
+    pub frame: usize,
+    pub time_s: f64,
 }
 
 /// One value per phase event (initial position, greatest hip joint flexion, final position).
@@ -174,6 +207,9 @@ pub struct Table1Row {
     pub cm_angle_deg: f64,
     pub cm_x_m: f64,
     pub cm_y_m: f64,
+    /// A bent-arm press's elbow angle (180 straight); absent for the pike press.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elbow_angle_deg: Option<f64>,
     pub hip_angle_deg: f64,
     pub shoulder_angle_deg: f64,
     pub wrist_angle_deg: f64,
@@ -444,6 +480,7 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Summary {
                 cm_angle_deg: deg(p.cm_angle_rad),
                 cm_x_m: round(f.cm.x, 4),
                 cm_y_m: round(f.cm.y, 4),
+                elbow_angle_deg: None,
                 hip_angle_deg: deg(p.hip_angle_rad),
                 shoulder_angle_deg: deg(p.shoulder_angle_rad),
                 wrist_angle_deg: deg(p.wrist_angle_rad),
@@ -475,6 +512,7 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Summary {
         },
         body_mass_kg: round(a.model.total_mass_kg(), 3),
         cutoff_hz,
+        elbow: None,
         facing: a.facing_note.clone(),
         filled_gaps: ctx.filled_gaps.clone(),
         frames: a.frames.len(),
@@ -510,7 +548,10 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Summary {
         },
         planche_torque_Nm: round(a.planche_torque_nm, 3),
         sample_rate_hz: round(a.sample_rate_hz, 4),
-        segments: PerLink::from_fn(l),
+        segments: LinkId::ALL
+            .iter()
+            .map(|&id| (id.key().to_string(), l(id)))
+            .collect(),
         shoulder_impulse_Nms: round(a.shoulder_impulse_nms(), 3),
         simulation: None,
         solver: None,
@@ -524,8 +565,76 @@ pub fn summary(a: &Analysis, ctx: &SummaryContext) -> Summary {
             total_time_s: a.timing.total_time_s.and_then(|t| rounded(t, 4)),
         },
         uncertainty: None,
+        variation: None,
         warnings,
     }
+}
+
+/// The summary of an analysis on a variation's chain: the three-link summary of its
+/// [`ChainAnalysis::three_link_view`], with the chain's own `segments` and cutoffs, the
+/// elbow's angle in Table 1, and the `elbow` section where the chain has an elbow. For the
+/// pike press it is [`summary`]'s.
+pub fn chain_summary(a: &ChainAnalysis, ctx: &SummaryContext) -> Summary {
+    let mut s = summary(&a.three_link_view(), ctx);
+    if a.variation == Variation::Pike {
+        return s;
+    }
+    s.variation = Some(a.variation.key().to_string());
+    s.segments = a
+        .variation
+        .link_names()
+        .iter()
+        .zip(a.chain.links())
+        .zip(&a.measured_lengths_m)
+        .map(|((name, l), measured)| {
+            (
+                name.to_string(),
+                SegmentSummary {
+                    com_m: round(l.com_m, 4),
+                    inertia_kgm2: round(l.inertia_kgm2, 5),
+                    length_m: round(l.length_m, 4),
+                    mass_kg: round(l.mass_kg, 4),
+                    measured_length_m: round(*measured, 4),
+                },
+            )
+        })
+        .collect();
+    if let ChainCutoff::PerCoordinate(c) = &a.cutoff {
+        s.cutoff_hz = Some(Cutoff::PerCoordinate(
+            coordinate_names(a.variation)
+                .iter()
+                .zip(c)
+                .map(|(n, v)| (n.to_string(), round(*v, 3)))
+                .collect(),
+        ));
+    }
+    if let Some(q) = a.inner_index("elbow") {
+        let deg = |k: usize| round(a.frames[k].joint_angles_rad[q].to_degrees(), 3);
+        for (row, k) in [
+            (&mut s.table1.ip, a.phases.ip),
+            (&mut s.table1.ghjf, a.phases.ghjf),
+            (&mut s.table1.fp, a.phases.fp),
+        ] {
+            if let (Some(row), Some(k)) = (row.as_mut(), k) {
+                row.elbow_angle_deg = Some(deg(k));
+            }
+        }
+        let load = a.load_index("elbow").expect("an inner joint has a load");
+        let (peak, pct) = a.peak_pct_planche(q);
+        s.elbow = Some(ElbowSummary {
+            greatest_flexion: a.greatest_flexion.map(|k| ElbowFlexion {
+                elbow_angle_deg: deg(k),
+                frame: k,
+                time_s: round(a.frames[k].time_s, 5),
+            }),
+            impulse_Nms: round(a.torque_impulse_nms(load), 3),
+            peak_pct_planche: round(pct, 2),
+            peak_time_s: round(a.frames[peak].time_s, 4),
+            peak_torque_Nm: round(a.frames[peak].loads[load].torque_nm, 3),
+            planche_torque_Nm: round(a.planche_torque_nm[q], 3),
+        });
+    }
+    s
 }
 
 /// A band rounded to `digits`, after `convert` (degrees from radians, or as it is).

@@ -83,6 +83,50 @@ pub fn wrist_angle_for_segments(
     (cos1.abs() < 1.0).then(|| cos1.acos())
 }
 
+/// [`wrist_angle_for_segments`] for a chain of any number of links (docs/CHAIN.md): the first
+/// `rigid_joint_angles_rad.len() + 1` links keep those inner joint angles and turn with
+/// theta1 about the pin (a bent arm); the others keep their segment angles
+/// `distal_theta_rad` (the trunk and the legs, as a plan joins them) and only move with the
+/// end of the rigid part. The CM's offset is then `w_x cos theta1 - w_y sin theta1 + d`,
+/// `w` the rigid part's mass moment (with the distal mass at its end) at theta1 = 0 over M
+/// and `d` the distal links' own offset: `theta1 = acos((x - d) / |w|) - angle(w)`, the root
+/// that lifts the rigid part's end above the pin (for one straight link, the theta1 in
+/// (0, π) of [`wrist_angle_for_segments`]). `None` where no theta1 gives offset `cm_x_m`.
+pub fn chain_wrist_angle_for_segments(
+    links: &[Link],
+    rigid_joint_angles_rad: &[f64],
+    distal_theta_rad: &[f64],
+    cm_x_m: f64,
+) -> Option<f64> {
+    let rigid = rigid_joint_angles_rad.len() + 1;
+    debug_assert_eq!(rigid + distal_theta_rad.len(), links.len());
+    let total_kg: f64 = links.iter().map(|l| l.mass_kg).sum();
+    let distal_kg: f64 = links[rigid..].iter().map(|l| l.mass_kg).sum();
+    let (mut joint, mut theta, mut moment) = (Vec2::ZERO, 0.0, Vec2::ZERO);
+    for (i, link) in links[..rigid].iter().enumerate() {
+        if i > 0 {
+            theta = theta + PI - rigid_joint_angles_rad[i - 1];
+        }
+        let distal = joint + Vec2::from_angle(theta) * link.length_m;
+        moment += link_center(link, joint, distal) * link.mass_kg;
+        joint = distal;
+    }
+    let end = joint;
+    let w = (moment + end * distal_kg) / total_kg;
+    let (mut reach, mut d) = (Vec2::ZERO, 0.0);
+    for (link, &th) in links[rigid..].iter().zip(distal_theta_rad) {
+        let u = Vec2::from_angle(th);
+        d += link.mass_kg * (reach + u * link.com_m).x;
+        reach += u * link.length_m;
+    }
+    let cos = (cm_x_m - d / total_kg) / w.norm();
+    if !(cos.abs() < 1.0) {
+        return None;
+    }
+    let theta1 = cos.acos() - w.angle();
+    (end.rotated(theta1).y > 0.0).then_some(theta1)
+}
+
 /// The balance angle for an observed posture: the wrist angle that turns this very posture
 /// rigidly about the wrist until its CM is above it, `theta1 + pi/2 - angle(r_wcm)`, taken
 /// within pi of the observed theta1. Uses the digitized geometry, so it agrees exactly with

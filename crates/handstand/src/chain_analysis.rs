@@ -223,6 +223,15 @@ impl ChainAnalysis {
             .fold(0.0, f64::max)
     }
 
+    /// The analysis on `apparatus`, with its warning where the ankle goes where that
+    /// apparatus does not let it (`apparatus::warning`).
+    pub fn on_apparatus(mut self, apparatus: Apparatus) -> ChainAnalysis {
+        self.apparatus = apparatus;
+        let warning = crate::apparatus::warning(&self.three_link_view(), apparatus);
+        self.warnings.extend(warning);
+        self
+    }
+
     /// The press as the three-link model states it, for what every variation reports alike
     /// (the summary's balance, peaks, phases and Table 1 and 2): the wrist, shoulder, hip
     /// and ankle; θ1, ω1, α1 of the link on the wrist and those of the trunk and the legs;
@@ -364,7 +373,7 @@ fn on_uniform_clock(trial: &ChainTrial, warnings: &mut Vec<String>) -> ChainTria
 /// The links the three-link model shares with the chain (the trunk and the legs) take the
 /// subject's overrides as `Subject::body_model` does; the arms' overrides do not apply to
 /// a chain that splits them, and are reported.
-fn chain_for(
+pub(crate) fn chain_for(
     variation: Variation,
     subject: &Subject,
     lengths_m: &[f64],

@@ -18,7 +18,10 @@ use crate::balance::{wrist_angle_for_cm_offset, wrist_angle_for_segments};
 use crate::phases::PhaseOptions;
 use crate::posture::{segment_angles_from_joints, Posture};
 use crate::profiles::{Curve, Profile, ProfileError};
+use crate::chain::{self, Chain};
+use crate::chain_analysis::{analyze_chain, chain_for, ChainAnalysis, ChainTrial};
 use crate::segments::{BodyModel, Subject};
+use crate::variation::Variation;
 use crate::vec2::Vec2;
 use std::f64::consts::PI;
 use std::fmt;
@@ -34,6 +37,9 @@ pub struct KeyPosture {
     pub wrist_rad: Option<f64>,
     /// Planned horizontal CM offset from the wrist, m (0: exactly above it), when balanced.
     pub cm_x_m: f64,
+    /// The elbow angle of a variation whose chain has an elbow (`None`: straight, π); the
+    /// pike press has none.
+    pub elbow_rad: Option<f64>,
 }
 
 impl KeyPosture {
@@ -44,6 +50,7 @@ impl KeyPosture {
             hip_rad,
             wrist_rad: None,
             cm_x_m: 0.0,
+            elbow_rad: None,
         }
     }
 }
@@ -350,4 +357,163 @@ pub fn plan_like(film: &Analysis, sample_rate_hz: f64) -> Option<(PressPlan, boo
     );
     plan.sample_rate_hz = sample_rate_hz;
     Some((plan, completed))
+}
+
+/// The share of the arms' length (wrist to shoulder) below the elbow when a plan gives only
+/// the arms' length: Winter's forearm and upper arm lengths, 0.146 and 0.186 of stature
+/// (Winter 2009, Figure 4.1, after Drillis and Contini 1966).
+pub const FOREARM_SHARE_OF_ARMS: f64 = 0.146 / (0.146 + 0.186);
+
+/// A synthesized press on a variation's chain and the times (s) of its phase events.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SynthesizedChainPress {
+    pub trial: ChainTrial,
+    pub ip_time_s: f64,
+    pub ghjf_time_s: f64,
+    pub fp_time_s: f64,
+}
+
+/// Builds the press of a plan on the chain of `variation` ([`synthesize`] on any chain the
+/// variations have): the trunk's and the legs' segment angles of the key postures joined by
+/// the plan's profile, and so is every joint between the wrist and the shoulder (the elbow,
+/// from the keys' `elbow_rad`, straight where a key gives none); the wrist angle solved at
+/// every instant so that the CM is at the planned offset
+/// ([`balance::chain_wrist_angle_for_segments`](crate::balance::chain_wrist_angle_for_segments)),
+/// or given at the keys and joined too. With the elbow straight throughout, the bent-arm
+/// chain makes the pike press's motion.
+pub fn synthesize_chain(
+    chain: &Chain,
+    variation: Variation,
+    plan: &PressPlan,
+) -> Result<SynthesizedChainPress, SynthesisError> {
+    check_plan(plan)?;
+    let shoulder = variation
+        .joint_index("shoulder")
+        .expect("every chain has a shoulder");
+    let links = chain.links();
+    let t0 = plan.keys[0].time_s;
+    let knots: Vec<f64> = plan.keys.iter().map(|k| k.time_s - t0).collect();
+    // Inner joint angles of each key, pin side first: the arm's joints, then S and H.
+    let arm_joints = |k: &KeyPosture| -> Vec<f64> {
+        variation.inner_joints()[..shoulder - 1]
+            .iter()
+            .map(|j| match *j {
+                "elbow" => k.elbow_rad.unwrap_or(PI),
+                other => unreachable!("no plan angle for the {other}"),
+            })
+            .collect()
+    };
+    let mut key_theta = Vec::with_capacity(plan.keys.len());
+    for (i, k) in plan.keys.iter().enumerate() {
+        let mut inner = arm_joints(k);
+        inner.extend([k.shoulder_rad, k.hip_rad]);
+        let theta1 = match plan.wrist {
+            WristControl::Given => k.wrist_rad.ok_or(SynthesisError::MissingWrist { key: i })?,
+            WristControl::Balance => {
+                let unbalanceable = SynthesisError::Unbalanceable {
+                    key: Some(i),
+                    time_s: knots[i],
+                };
+                let th = crate::balance::chain_wrist_angle_for_cm_offset(links, &inner, k.cm_x_m)
+                    .ok_or(unbalanceable.clone())?;
+                // The arms above the hands: the shoulder above the wrist.
+                let at = chain.posture(Vec2::ZERO, &chain::segment_angles_from_joints(th, &inner));
+                if at.joints[shoulder].y <= 0.0 {
+                    return Err(unbalanceable);
+                }
+                th
+            }
+        };
+        key_theta.push(chain::segment_angles_from_joints(theta1, &inner));
+    }
+    let curve = |values: Vec<f64>| {
+        Curve::new(plan.profile, &knots, &values).map_err(SynthesisError::Profile)
+    };
+    let theta_curves: Vec<Curve> = (0..links.len())
+        .map(|i| curve(key_theta.iter().map(|t| t[i]).collect()))
+        .collect::<Result<_, _>>()?;
+    let arm_curves: Vec<Curve> = (0..shoulder - 1)
+        .map(|j| curve(plan.keys.iter().map(|k| arm_joints(k)[j]).collect()))
+        .collect::<Result<_, _>>()?;
+    let cm_x = curve(plan.keys.iter().map(|k| k.cm_x_m).collect())?;
+
+    let duration = plan.rest_before_s + knots[knots.len() - 1] + plan.rest_after_s;
+    let frames = (duration * plan.sample_rate_hz).round() as usize + 1;
+    let mut trial = ChainTrial {
+        time_s: Vec::with_capacity(frames),
+        postures: Vec::with_capacity(frames),
+    };
+    for f in 0..frames {
+        let t = f as f64 / plan.sample_rate_hz;
+        let tp = t - plan.rest_before_s;
+        let arm: Vec<f64> = arm_curves.iter().map(|c| c.eval(tp).0).collect();
+        let distal: Vec<f64> = theta_curves[shoulder..].iter().map(|c| c.eval(tp).0).collect();
+        let theta1 = match plan.wrist {
+            WristControl::Given => theta_curves[0].eval(tp).0,
+            WristControl::Balance => crate::balance::chain_wrist_angle_for_segments(
+                links,
+                &arm,
+                &distal,
+                cm_x.eval(tp).0,
+            )
+            .ok_or(SynthesisError::Unbalanceable {
+                key: None,
+                time_s: tp,
+            })?,
+        };
+        let mut theta = chain::segment_angles_from_joints(theta1, &arm);
+        theta.extend(distal);
+        trial.time_s.push(t);
+        trial.postures.push(chain.posture(Vec2::ZERO, &theta));
+    }
+    let at = |k: usize| plan.rest_before_s + knots[k];
+    Ok(SynthesizedChainPress {
+        trial,
+        ip_time_s: at(0),
+        ghjf_time_s: at(plan.ghjf),
+        fp_time_s: at(knots.len() - 1),
+    })
+}
+
+/// [`simulate`] on the chain of `variation`: the press of `plan` for `subject`, its arms of
+/// `lengths_m[0]` split at the elbow by [`FOREARM_SHARE_OF_ARMS`], analysed like a film
+/// without filtering, its phases at the planned keys.
+pub fn simulate_chain(
+    subject: &Subject,
+    variation: Variation,
+    lengths_m: [f64; 3],
+    plan: &PressPlan,
+) -> Result<ChainAnalysis, SynthesisError> {
+    let mut subject = subject.clone();
+    let model = subject
+        .body_model(lengths_m)
+        .map_err(|e| SynthesisError::Analysis(AnalysisError::Segment(e)))?;
+    for (o, l) in subject.overrides.iter_mut().zip(model.links) {
+        o.length_m = Some(l.length_m);
+    }
+    let arms = model.links[0].length_m;
+    let chain_lengths: Vec<f64> = match variation.joint_index("elbow") {
+        Some(_) => vec![
+            FOREARM_SHARE_OF_ARMS * arms,
+            (1.0 - FOREARM_SHARE_OF_ARMS) * arms,
+            model.links[1].length_m,
+            model.links[2].length_m,
+        ],
+        None => model.links.iter().map(|l| l.length_m).collect(),
+    };
+    let mut warnings = Vec::new();
+    let chain = chain_for(variation, &subject, &chain_lengths, &mut warnings)
+        .map_err(SynthesisError::Analysis)?;
+    let press = synthesize_chain(&chain, variation, plan)?;
+    let opts = AnalysisOptions {
+        cutoff: CutoffChoice::None,
+        facing: Facing::PositiveX,
+        phases: PhaseOptions {
+            ip_time_s: Some(press.ip_time_s),
+            ghjf_time_s: Some(press.ghjf_time_s),
+            fp_time_s: Some(press.fp_time_s),
+            ..Default::default()
+        },
+    };
+    analyze_chain(&press.trial, variation, &subject, &opts).map_err(SynthesisError::Analysis)
 }

@@ -7,8 +7,10 @@ use handstand::phases::PhaseOptions;
 use handstand::profiles::Profile;
 use handstand::segments::{dempster, Subject};
 use handstand::synthesis::{
-    simulate, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl,
+    simulate, simulate_chain, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl,
+    FOREARM_SHARE_OF_ARMS,
 };
+use handstand::variation::Variation;
 
 const LENGTHS: [f64; 3] = [0.60, 0.52, 0.90];
 
@@ -239,4 +241,76 @@ fn bad_plans_are_errors() {
         simulate(&subject(), LENGTHS, &p),
         Err(SynthesisError::BadTiming(_))
     ));
+}
+
+#[test]
+fn a_bent_arm_press_with_straight_elbows_is_the_pike_press() {
+    let straight = simulate_chain(&subject(), Variation::BentArm, LENGTHS, &plan()).unwrap();
+    // The pike press of the same body: its arms the forearms and upper arms lumped (the
+    // table's whole-arm row puts the arm's CM 0.5 mm elsewhere, which moves the balance).
+    let model = straight.three_link_view().model;
+    let mut lumped = subject();
+    for (o, l) in lumped.overrides.iter_mut().zip(model.links) {
+        *o = handstand::segments::LinkOverrides {
+            length_m: Some(l.length_m),
+            mass_kg: Some(l.mass_kg),
+            com_m: Some(l.com_m),
+            inertia_kgm2: Some(l.inertia_kgm2),
+        };
+    }
+    let pike = simulate(&lumped, LENGTHS, &plan()).unwrap();
+    assert_eq!(straight.frames.len(), pike.frames.len());
+    assert_eq!(straight.phases, pike.phases);
+    let shoulder = 2;
+    for (c, p) in straight.frames.iter().zip(&pike.frames) {
+        // The same joints to rounding (the balance is solved by another formula), the elbow
+        // on the wrist-shoulder line at Winter's share of it.
+        for (a, b) in [(0, 0), (2, 1), (3, 2), (4, 3)] {
+            assert!((c.joints[a] - p.posture.joints()[b]).norm() < 1e-9);
+        }
+        let on_line = p.posture.wrist + (p.posture.shoulder - p.posture.wrist) * FOREARM_SHARE_OF_ARMS;
+        assert!((c.joints[1] - on_line).norm() < 1e-9);
+        assert!((c.joint_angles_rad[0] - std::f64::consts::PI).abs() < 1e-9);
+        // The shoulder and the hip hold the same trunk and legs in the same motion.
+        let scale = 1.0 + p.loads[SHOULDER].torque_nm.abs();
+        assert!((c.loads[shoulder].torque_nm - p.loads[SHOULDER].torque_nm).abs() < 1e-6 * scale);
+    }
+}
+
+#[test]
+fn a_bent_arm_press_bends_the_elbows_as_planned_and_stays_balanced() {
+    let d = f64::to_radians;
+    let mut p = plan();
+    p.keys[1].elbow_rad = Some(d(100.0));
+    let a = simulate_chain(&subject(), Variation::BentArm, LENGTHS, &p).unwrap();
+    let q = a.inner_index("elbow").unwrap();
+    let at_key = |time_s: f64| {
+        a.frames
+            .iter()
+            .min_by(|x, y| (x.time_s - time_s).abs().total_cmp(&(y.time_s - time_s).abs()))
+            .unwrap()
+    };
+    assert!((at_key(0.5).joint_angles_rad[q].to_degrees() - 180.0).abs() < 1e-6);
+    assert!((at_key(0.5 + 0.37 * 6.0).joint_angles_rad[q].to_degrees() - 100.0).abs() < 1e-6);
+    assert!((at_key(6.5).joint_angles_rad[q].to_degrees() - 180.0).abs() < 1e-6);
+    // The profile rounds the turn at GHJF: the elbow bends a little past the key, a little
+    // after it.
+    let g = a.greatest_flexion.unwrap();
+    let (least, when) = (a.frames[g].joint_angles_rad[q].to_degrees(), a.frames[g].time_s);
+    assert!((99.0..100.0).contains(&least) && (when - 2.72).abs() < 0.1, "{least} at {when}");
+    for f in &a.frames {
+        assert!(f.cm.x.abs() < 1e-9, "the CM {} m off the wrist at {} s", f.cm.x, f.time_s);
+    }
+    // With the elbows bent the body beyond them lies in front of them: the elbow holds it
+    // with a clockwise torque, as the shoulder holds a planche, about a third of the elbow's
+    // planche torque at its peak. Straight, the elbow carries less than half of that (13 %:
+    // the body beyond it is never quite on the arm's line; a locked elbow takes it).
+    let k = a.phases.ghjf.unwrap();
+    let elbow = a.load_index("elbow").unwrap();
+    assert!(a.frames[k].loads[elbow].torque_nm < -100.0, "{}", a.frames[k].loads[elbow].torque_nm);
+    let (_, peak) = a.peak_pct_planche(q);
+    assert!((25.0..45.0).contains(&peak), "{peak}");
+    let straight = simulate_chain(&subject(), Variation::BentArm, LENGTHS, &plan()).unwrap();
+    let (_, straight_peak) = straight.peak_pct_planche(q);
+    assert!(straight_peak.abs() < peak / 2.0, "{straight_peak}");
 }
