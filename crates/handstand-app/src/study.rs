@@ -471,6 +471,7 @@ mod tests {
                 Some("LWrist".to_string()),
                 Some("LShoulder".to_string()),
                 None,
+                None,
                 None
             ])
         );

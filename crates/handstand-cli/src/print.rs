@@ -85,6 +85,31 @@ pub fn analysis(a: &Analysis, s: &Summary, out: &Path) {
             cell(&events[2], r)
         );
     }
+    if let Some(elbow) = &s.elbow {
+        let t1 = &s.table1;
+        let e = |row: &Option<handstand_io::summary::Table1Row>| {
+            row.and_then(|r| r.elbow_angle_deg)
+                .map_or("-".into(), |d| format!("{d:.1}"))
+        };
+        println!(
+            "    {:<20}{:>8}{:>8}{:>8}",
+            "Elbow JA",
+            e(&t1.ip),
+            e(&t1.ghjf),
+            e(&t1.fp)
+        );
+        if let Some(g) = &elbow.greatest_flexion {
+            println!(
+                "  elbow    most bent {:.1} deg at {:.3} s; torque peak {:.1} N m = {:.0} % of its planche ({:.1} N m) at {:.2} s",
+                g.elbow_angle_deg,
+                g.time_s,
+                elbow.peak_torque_Nm,
+                elbow.peak_pct_planche,
+                elbow.planche_torque_Nm,
+                elbow.peak_time_s
+            );
+        }
+    }
     let peak = a.shoulder_peak();
     let (first, last) = a.movement_range();
     println!(

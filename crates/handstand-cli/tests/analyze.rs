@@ -32,7 +32,7 @@ fn analyze_writes_every_promised_column_and_key() {
     assert_eq!(s.cutoff_hz, Some(Cutoff::Hz(2.0)));
     assert!(s.synthetic && !s.mirrored);
     assert_eq!(s.body_mass_kg, 68.0);
-    assert!((s.segments.arms.mass_kg / s.body_mass_kg - 0.1).abs() < 1e-4);
+    assert!((s.segments["arms"].mass_kg / s.body_mass_kg - 0.1).abs() < 1e-4);
     assert!(s.phases.ip.unwrap().frame < s.phases.ghjf.unwrap().frame);
     assert!(s.phases.ghjf.unwrap().frame < s.phases.fp.unwrap().frame);
     let ghjf = s.table1.ghjf.unwrap();

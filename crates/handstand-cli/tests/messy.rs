@@ -268,9 +268,9 @@ fn p1_subject_lengths_beyond_15_percent_warn_naming_both() {
     for w in expected {
         assert!(stdout.contains(&format!("  warning: {w}\n")), "{stdout}");
     }
-    assert_eq!(s.segments.arms.length_m, 0.7204);
-    assert_eq!(s.segments.trunk.length_m, 0.4243);
-    assert_eq!(s.segments.legs.length_m, 1.104);
+    assert_eq!(s.segments["arms"].length_m, 0.7204);
+    assert_eq!(s.segments["trunk"].length_m, 0.4243);
+    assert_eq!(s.segments["legs"].length_m, 1.104);
 }
 
 /// 1.1 / 0.9 / 1.1 x the digitized medians, within 15 %: the subject's lengths are used
@@ -281,9 +281,9 @@ fn p1_subject_lengths_within_15_percent_do_not_warn() {
     let (s, stdout) = analyze(&out, SUBJECT1_CSV, &messy("lengths_within.toml"), &[]);
     assert!(s.warnings.is_empty(), "{:?}", s.warnings);
     assert!(!stdout.contains("warning"), "{stdout}");
-    assert_eq!(s.segments.arms.length_m, 0.6604);
-    assert_eq!(s.segments.trunk.length_m, 0.4773);
-    assert_eq!(s.segments.legs.length_m, 1.012);
+    assert_eq!(s.segments["arms"].length_m, 0.6604);
+    assert_eq!(s.segments["trunk"].length_m, 0.4773);
+    assert_eq!(s.segments["legs"].length_m, 1.012);
 }
 
 #[test]

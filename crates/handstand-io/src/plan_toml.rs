@@ -40,6 +40,7 @@ struct PostureFile {
     hip_deg: f64,
     wrist_deg: Option<f64>,
     cm_x_m: Option<f64>,
+    elbow_deg: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -50,6 +51,7 @@ struct ViaFile {
     hip_deg: f64,
     wrist_deg: Option<f64>,
     cm_x_m: Option<f64>,
+    elbow_deg: Option<f64>,
 }
 
 /// Defaults of the optional plan keys.
@@ -116,6 +118,17 @@ pub const HIP_RANGE: AngleRange = AngleRange {
     ends_included: true,
 };
 
+/// `elbow_deg`, the elbow angle of a bent-arm press (`--variation bent-arm`; 180 straight,
+/// smaller as the elbow flexes; docs/CHAIN.md): 30° to 190°. The elbow flexes to about 150°
+/// from straight (an angle of 30°) and extends up to about 10° past it (AAOS 1965; gymnasts'
+/// elbows often hyperextend).
+pub const ELBOW_RANGE: AngleRange = AngleRange {
+    joint: "elbow",
+    min_deg: 30.0,
+    max_deg: 190.0,
+    ends_included: true,
+};
+
 /// `wrist_deg` (with `wrist = "given"`) is theta1, the angle of the arms from the right
 /// horizontal at the wrist (docs/MODEL.md §2), not a wrist joint angle: strictly between 0° and
 /// 180°, the arms rising from the hands to shoulders above them. A balanced press is solved
@@ -170,6 +183,7 @@ fn key(
     hip_deg: f64,
     wrist_deg: Option<f64>,
     cm_x_m: Option<f64>,
+    elbow_deg: Option<f64>,
 ) -> KeyPosture {
     KeyPosture {
         time_s,
@@ -177,6 +191,7 @@ fn key(
         hip_rad: hip_deg.to_radians(),
         wrist_rad: wrist_deg.map(f64::to_radians),
         cm_x_m: cm_x_m.unwrap_or(0.0),
+        elbow_rad: elbow_deg.map(f64::to_radians),
     }
 }
 
@@ -241,6 +256,7 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<LoadedPlan, InputError> {
             p.ip.hip_deg,
             p.ip.wrist_deg,
             p.ip.cm_x_m,
+            p.ip.elbow_deg,
         ),
         key(
             ghjf_time,
@@ -248,6 +264,7 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<LoadedPlan, InputError> {
             p.ghjf.hip_deg,
             p.ghjf.wrist_deg,
             p.ghjf.cm_x_m,
+            p.ghjf.elbow_deg,
         ),
         key(
             total,
@@ -255,6 +272,7 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<LoadedPlan, InputError> {
             p.fp.hip_deg,
             p.fp.wrist_deg,
             p.fp.cm_x_m,
+            p.fp.elbow_deg,
         ),
     ];
     let mut names = vec!["ip".to_string(), "ghjf".to_string(), "fp".to_string()];
@@ -269,6 +287,7 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<LoadedPlan, InputError> {
             v.hip_deg,
             v.wrist_deg,
             v.cm_x_m,
+            v.elbow_deg,
         ));
         names.push(name);
     }
@@ -292,6 +311,9 @@ pub fn parse_plan(file: &Path, text: &str) -> Result<LoadedPlan, InputError> {
             if let Some(problem) = range.problem(v) {
                 return Err(bad(&format!("{name}.{field}"), problem));
             }
+        }
+        if let Some(problem) = k.elbow_rad.and_then(|e| ELBOW_RANGE.problem(e)) {
+            return Err(bad(&format!("{name}.elbow_deg"), problem));
         }
         if wrist == WristControl::Given && k.wrist_rad.is_none() {
             return Err(bad(
@@ -579,7 +601,7 @@ mod tests {
         );
         assert_eq!(
             message(&format!("{BASE}[[via]]\ntime_s = 1\nshoulder_deg = 50\nhip_deg = 60\nknee_deg = 3\n")),
-            "p.toml:16: key 'via[0].knee_deg': unknown key (the keys here are time_s, shoulder_deg, hip_deg, wrist_deg, cm_x_m)"
+            "p.toml:16: key 'via[0].knee_deg': unknown key (the keys here are time_s, shoulder_deg, hip_deg, wrist_deg, cm_x_m, elbow_deg)"
         );
     }
 }

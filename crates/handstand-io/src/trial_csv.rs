@@ -12,6 +12,8 @@ use crate::error::{Hint, InputError, ReadOption};
 use crate::formats::markers::MarkerSet;
 use crate::read::Location;
 use handstand::analysis::Trial;
+use handstand::chain_analysis::ChainTrial;
+use handstand::variation::Variation;
 use std::path::Path;
 
 /// The joint names whose `_x` and `_y` columns a handstand CSV must have.
@@ -156,14 +158,28 @@ pub fn parse_trial_csv(
 /// Writes a trial in this format (metres, with a `time` column), each comment line first
 /// behind `# `.
 pub fn trial_to_csv(trial: &Trial, comment_lines: &[&str]) -> String {
+    chain_trial_to_csv(
+        &ChainTrial::from_trial(trial),
+        Variation::Pike,
+        comment_lines,
+    )
+}
+
+/// [`trial_to_csv`] for a press on a variation's chain: the columns `<joint>_x`, `<joint>_y`
+/// of each of its joints (`elbow_x`, `elbow_y` of a bent-arm press too), pin first.
+pub fn chain_trial_to_csv(trial: &ChainTrial, variation: Variation, comment_lines: &[&str]) -> String {
     let mut out = String::new();
     for c in comment_lines {
         out.push_str(&format!("# {c}\n"));
     }
-    out.push_str("time,wrist_x,wrist_y,shoulder_x,shoulder_y,hip_x,hip_y,ankle_x,ankle_y\n");
+    out.push_str("time");
+    for j in variation.joints() {
+        out.push_str(&format!(",{j}_x,{j}_y"));
+    }
+    out.push('\n');
     for (t, p) in trial.time_s.iter().zip(&trial.postures) {
         out.push_str(&format!("{t:.5}"));
-        for j in p.joints() {
+        for j in &p.joints {
             out.push_str(&format!(",{:.5},{:.5}", j.x, j.y));
         }
         out.push('\n');

@@ -29,7 +29,7 @@ use crate::segments::{chain_table, LinkId, Subject};
 use crate::statistics::median;
 use crate::variation::Variation;
 use crate::vec2::Vec2;
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// A press on a chain: one posture (every joint of the variation, pin first) per frame, in
 /// metres, times in seconds.
@@ -373,7 +373,7 @@ fn on_uniform_clock(trial: &ChainTrial, warnings: &mut Vec<String>) -> ChainTria
 /// The links the three-link model shares with the chain (the trunk and the legs) take the
 /// subject's overrides as `Subject::body_model` does; the arms' overrides do not apply to
 /// a chain that splits them, and are reported.
-pub(crate) fn chain_for(
+pub fn variation_chain(
     variation: Variation,
     subject: &Subject,
     lengths_m: &[f64],
@@ -524,9 +524,9 @@ pub fn analyze_chain(
         }
     };
 
-    let chain = chain_for(variation, subject, &measured_lengths_m, &mut warnings)?;
+    let chain = variation_chain(variation, subject, &measured_lengths_m, &mut warnings)?;
     let kin = chain_kinematics(time_s, &postures, &chain);
-    let frames = chain_frames(time_s, &postures, &chain, kin);
+    let frames = chain_frames(time_s, &postures, &chain, variation, kin);
     let inner_count = variation.inner_joints().len();
     let planche_torque_nm: Vec<f64> = (1..=inner_count)
         .map(|j| chain_planche_torque_nm(chain.links(), j))
@@ -580,19 +580,35 @@ pub fn analyze_chain(
 }
 
 /// The frames of a differentiated chain: loads by Newton-Euler, CM, balance angle; angles
-/// continuous, joint angles first in [-π/2, 3π/2) as docs/MODEL.md §2 fixes S and H.
+/// continuous, joint angles (the elbow's on its flexion side,
+/// `Variation::measured_on_the_flexion_side`) first in [-π/2, 3π/2) as docs/MODEL.md §2
+/// fixes S and H.
 fn chain_frames(
     time_s: &[f64],
     postures: &[ChainPosture],
     chain: &Chain,
+    variation: Variation,
     mut kin: ChainKinematics,
 ) -> Vec<ChainFrame> {
     kin.theta_rad.iter_mut().for_each(|t| shift_into(t, 0.0));
     let inner: Vec<Vec<f64>> = kin
         .theta_rad
         .windows(2)
-        .map(|w| {
-            let mut q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + PI - b).collect();
+        .zip(variation.inner_joints())
+        .map(|(w, joint)| {
+            let flexion_side = Variation::measured_on_the_flexion_side(joint);
+            let mut q: Vec<f64> = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| {
+                    let q = a + PI - b;
+                    if flexion_side {
+                        TAU - q
+                    } else {
+                        q
+                    }
+                })
+                .collect();
             shift_into(&mut q, -FRAC_PI_2);
             q
         })
@@ -647,14 +663,15 @@ mod tests {
                 let h = (175.0 - 125.0 * (PI * smooth).sin() - 0.0 * smooth).to_radians();
                 let th1 = crate::balance::balance_wrist_angle(&model, s, h).unwrap();
                 let th = crate::posture::segment_angles_from_joints(th1, s, h);
-                // The elbow bends behind the wrist-shoulder line by its angle.
+                // The elbow bends the way elbows do: behind (-x of) the wrist-shoulder line of
+                // arms that rise from the hands (docs/CHAIN.md).
                 let q = elbow_deg(t).to_radians();
                 let chord = (forearm * forearm + upper * upper
                     - 2.0 * forearm * upper * q.cos())
                 .sqrt();
                 let p = Posture::from_angles(Vec2::ZERO, th, [chord, 0.55, 0.9]);
                 let lean = (upper * q.sin() / chord).asin();
-                elbows.push(Vec2::from_angle(th[0] - lean) * forearm);
+                elbows.push(Vec2::from_angle(th[0] + lean) * forearm);
                 p
             })
             .collect();

@@ -19,11 +19,11 @@ use crate::phases::PhaseOptions;
 use crate::posture::{segment_angles_from_joints, Posture};
 use crate::profiles::{Curve, Profile, ProfileError};
 use crate::chain::{self, Chain};
-use crate::chain_analysis::{analyze_chain, chain_for, ChainAnalysis, ChainTrial};
+use crate::chain_analysis::{analyze_chain, variation_chain, ChainAnalysis, ChainTrial};
 use crate::segments::{BodyModel, Subject};
 use crate::variation::Variation;
 use crate::vec2::Vec2;
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 use std::fmt;
 
 /// One planned body configuration.
@@ -398,7 +398,8 @@ pub fn synthesize_chain(
         variation.inner_joints()[..shoulder - 1]
             .iter()
             .map(|j| match *j {
-                "elbow" => k.elbow_rad.unwrap_or(PI),
+                // The chain's q of a joint measured on its flexion side.
+                "elbow" => TAU - k.elbow_rad.unwrap_or(PI),
                 other => unreachable!("no plan angle for the {other}"),
             })
             .collect()
@@ -502,7 +503,7 @@ pub fn simulate_chain(
         None => model.links.iter().map(|l| l.length_m).collect(),
     };
     let mut warnings = Vec::new();
-    let chain = chain_for(variation, &subject, &chain_lengths, &mut warnings)
+    let chain = variation_chain(variation, &subject, &chain_lengths, &mut warnings)
         .map_err(SynthesisError::Analysis)?;
     let press = synthesize_chain(&chain, variation, plan)?;
     let opts = AnalysisOptions {

@@ -75,6 +75,13 @@ impl Variation {
         self.joints().iter().position(|j| *j == name)
     }
 
+    /// Whether inner joint `name`'s angle is measured on the side it flexes to: the elbow and
+    /// the knee, whose flexion turns the chain's `q_j` (docs/CHAIN.md) above π, report
+    /// `2π - q_j`, so that like the hip they read 180° straight and less as they flex.
+    pub fn measured_on_the_flexion_side(name: &str) -> bool {
+        matches!(name, "elbow" | "knee")
+    }
+
     /// The joint whose flexion is this variation's own event, beyond IP, GHJF and FP: the
     /// elbow's greatest flexion for the bent-arm press.
     pub fn flexing_joint(self) -> Option<&'static str> {

@@ -301,16 +301,17 @@ fn a_bent_arm_press_bends_the_elbows_as_planned_and_stays_balanced() {
     for f in &a.frames {
         assert!(f.cm.x.abs() < 1e-9, "the CM {} m off the wrist at {} s", f.cm.x, f.time_s);
     }
-    // With the elbows bent the body beyond them lies in front of them: the elbow holds it
-    // with a clockwise torque, as the shoulder holds a planche, about a third of the elbow's
-    // planche torque at its peak. Straight, the elbow carries less than half of that (13 %:
+    // With the elbows bent (behind the wrist-shoulder line, as elbows bend) the body beyond
+    // them lies in front of them: gravity would flex them further, and the elbow holds it
+    // with a counterclockwise (extensor) torque, about a third of the elbow's planche torque
+    // at its peak (negative: the planche holds the body behind the joint). Straight, the elbow carries less than half of that (13 %:
     // the body beyond it is never quite on the arm's line; a locked elbow takes it).
     let k = a.phases.ghjf.unwrap();
     let elbow = a.load_index("elbow").unwrap();
-    assert!(a.frames[k].loads[elbow].torque_nm < -100.0, "{}", a.frames[k].loads[elbow].torque_nm);
+    assert!(a.frames[k].loads[elbow].torque_nm > 100.0, "{}", a.frames[k].loads[elbow].torque_nm);
     let (_, peak) = a.peak_pct_planche(q);
-    assert!((25.0..45.0).contains(&peak), "{peak}");
+    assert!((-45.0..-20.0).contains(&peak), "{peak}");
     let straight = simulate_chain(&subject(), Variation::BentArm, LENGTHS, &plan()).unwrap();
     let (_, straight_peak) = straight.peak_pct_planche(q);
-    assert!(straight_peak.abs() < peak / 2.0, "{straight_peak}");
+    assert!(straight_peak.abs() < peak.abs() / 2.0, "{straight_peak}");
 }
