@@ -31,7 +31,7 @@ use handstand::profiles::Profile;
 use handstand::segments::{dempster, BodyModel, Subject};
 use handstand::chain_analysis::{variation_chain, ChainTrial};
 use handstand::synthesis::{
-    synthesize, synthesize_chain, KeyPosture, PressPlan, WristControl, FOREARM_SHARE_OF_ARMS,
+    split_arms, synthesize, synthesize_chain, KeyPosture, PressPlan, WristControl,
 };
 use handstand::variation::Variation;
 use handstand::uncertainty::SplitMix64;
@@ -416,13 +416,7 @@ impl BentArmExample {
     pub fn trial() -> Result<ChainTrial, String> {
         let g = Self::gymnast();
         let v = Variation::BentArm;
-        let [arms, trunk, legs] = g.lengths_m;
-        let lengths = [
-            FOREARM_SHARE_OF_ARMS * arms,
-            (1.0 - FOREARM_SHARE_OF_ARMS) * arms,
-            trunk,
-            legs,
-        ];
+        let lengths = split_arms(v, g.lengths_m);
         let chain = variation_chain(v, &g.subject(), &lengths, &mut Vec::new())
             .map_err(|e| format!("bent-arm example: {e}"))?;
         let mut trial = synthesize_chain(&chain, v, &Self::plan())

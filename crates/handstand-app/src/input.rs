@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
 use handstand_io::formats::keypoints::Person;
 use handstand::variation::Variation;
-use handstand_io::formats::markers::{Calibration, HipMethod, Plane, Side, JOINTS};
+use handstand_io::formats::markers::{Calibration, HipMethod, Plane, Side, ELBOW, JOINTS};
 use handstand_io::read::{read_trial, Format as FileFormat, LoadedTrial, ReadOptions};
 use handstand_io::read::{read_video_keypoints, DEFAULT_MIN_CONFIDENCE};
 use handstand_io::Unit;
@@ -312,6 +312,20 @@ impl InputArgs {
         })
     }
 
+    /// Refuses a variation other than the pike press for `command`, which states the
+    /// three-link model (docs/VARIATIONS.md says what is offered for which).
+    pub fn pike_only(&self, command: &str) -> Result<(), Error> {
+        match self.variation.0 {
+            Variation::Pike => Ok(()),
+            v => Err(Usage::says(format!("{command} is offered for the pike press only: "))
+                .option("variation")
+                .text(format!(
+                    " {v} is not (its analysis and simulation are: analyze and simulate)"
+                ))
+                .into()),
+        }
+    }
+
     /// The reader's options for `file`.
     fn read_options(
         &self,
@@ -319,6 +333,18 @@ impl InputArgs {
         subject: &Subject,
         max_gap: usize,
     ) -> Result<ReadOptions, Error> {
+        if self.markers.as_ref().is_some_and(|m| m.0[ELBOW].is_some())
+            && self.variation.0.joint_index("elbow").is_none()
+        {
+            return Err(Usage::says(format!(
+                "{}: an elbow marker is read for a chain with an elbow: give ",
+                file.display()
+            ))
+            .option("variation")
+            .text(" bent-arm, or drop elbow= from ")
+            .option("markers")
+            .into());
+        }
         Ok(ReadOptions {
             format: self.format.0,
             units: self.units.map(|u| match u {

@@ -204,6 +204,7 @@ pub struct OptimizeOutput {
 }
 
 pub fn run(args: &OptimizeArgs) -> Result<OptimizeOutput, Error> {
+    args.input.formats.pike_only("optimize")?;
     let subject = read_subject(&args.subject)?;
     let (pb, film_ctx, film_notes) = problem(args, &subject)?;
     let started = Instant::now();

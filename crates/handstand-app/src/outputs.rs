@@ -64,10 +64,15 @@ pub fn write_chain_outputs(
     ctx: &SummaryContext,
 ) -> Result<Summary, Error> {
     std::fs::create_dir_all(dir).map_err(|e| io_error(dir, "create the output folder", e))?;
-    write_file(&dir.join("timeseries.csv"), |w| write_chain_timeseries(w, a))?;
+    write_chain_timeseries_file(dir, a)?;
     let s = chain_summary(a, ctx);
     write_summary(&dir.join("summary.json"), &s)?;
     Ok(s)
+}
+
+/// Writes the timeseries.csv of an analysis on a variation's chain into `dir`.
+pub fn write_chain_timeseries_file(dir: &Path, a: &ChainAnalysis) -> Result<(), Error> {
+    write_file(&dir.join("timeseries.csv"), |w| write_chain_timeseries(w, a))
 }
 
 /// Writes timeseries.csv into `dir` (created if missing), with the bands of

@@ -3,18 +3,26 @@
 use crate::analyze::AnalysisInputArgs;
 use crate::error::{io_error, Error, Usage};
 use crate::optimize::press_time_warning;
-use crate::outputs::{write_outputs, write_summary, write_text, write_timeseries};
+use crate::outputs::{
+    write_chain_outputs, write_chain_timeseries_file, write_outputs, write_summary, write_text,
+    write_timeseries,
+};
 use crate::progress::Silent;
 use crate::source::Source;
 use crate::staging::stage;
 use clap::Args;
 use handstand::analysis::Analysis;
 use handstand::study::{hip_variants, HipVariant};
-use handstand::synthesis::{plan_like, simulate, PressPlan, SynthesisError};
+use handstand::synthesis::{
+    plan_like, simulate, simulate_chain, split_arms, PressPlan, SynthesisError,
+};
+use handstand::variation::Variation;
 use handstand_io::columns::comparison_csv;
 use handstand_io::plan_toml::{check_ghjf_hip, read_plan};
 use handstand_io::subject_toml::read_subject;
-use handstand_io::summary::{simulation_summary, variant_folder, SummaryContext};
+use handstand_io::summary::{
+    chain_simulation_summary, simulation_summary, variant_folder, SummaryContext,
+};
 use handstand_io::InputError;
 use std::path::{Path, PathBuf};
 
@@ -178,6 +186,10 @@ pub struct SimulateOutput {
 }
 
 pub fn run(args: &SimulateArgs) -> Result<SimulateOutput, Error> {
+    let variation = args.input.formats.variation.0;
+    if variation != Variation::Pike {
+        return run_chain(args, variation);
+    }
     let subject = read_subject(&args.subject)?;
     let mut key_names: Vec<String> = Vec::new();
     let warnings = subject.warnings.clone();
@@ -186,6 +198,16 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateOutput, Error> {
             let loaded = read_plan(plan_path)?;
             let plan = loaded.plan;
             key_names = loaded.key_names;
+            if let Some(k) = plan.keys.iter().position(|k| k.elbow_rad.is_some()) {
+                return Err(Usage::says(format!(
+                    "{}: key '{}.elbow_deg' plans a bent arm: give ",
+                    plan_path.display(),
+                    key_names[k]
+                ))
+                .option("variation")
+                .text(" bent-arm (the pike press's arms are straight)")
+                .into());
+            }
             let lengths = lengths_from_subject(&args.subject, &subject.subject, "simulate --plan")?;
             (plan, lengths, plan_path.clone(), None)
         }
@@ -263,6 +285,116 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateOutput, Error> {
         simulation: sim,
         film: film.map(|(a, _)| a),
         variants,
+        warnings,
+    })
+}
+
+/// `simulate --variation V` for a variation other than the pike press: the press of the plan
+/// (its `elbow_deg`s) or like the film (its elbow angles at IP, GHJF and FP too), on the
+/// variation's chain (`synthesis::simulate_chain`).
+fn run_chain(args: &SimulateArgs, variation: Variation) -> Result<SimulateOutput, Error> {
+    if !args.hip_reduction.is_empty() {
+        return Err(Usage::says("")
+            .option("hip-reduction")
+            .text(format!(
+                " is for the pike press: the {variation} press's deeper-pike variants are not offered"
+            ))
+            .into());
+    }
+    let subject = read_subject(&args.subject)?;
+    let mut key_names: Vec<String> = Vec::new();
+    let (plan, lengths, source, film) = match (&args.plan, &args.like) {
+        (Some(plan_path), _) => {
+            let loaded = read_plan(plan_path)?;
+            key_names = loaded.key_names;
+            let lengths = lengths_from_subject(&args.subject, &subject.subject, "simulate --plan")?;
+            (loaded.plan, split_arms(variation, lengths), plan_path.clone(), None)
+        }
+        (None, Some(trial_path)) => {
+            let film = Source::read(trial_path, &args.input, subject.clone(), None, &Silent)?;
+            let analysis = film.analyze_chain(variation, &args.input.analysis_options())?;
+            let view = analysis.three_link_view();
+            let (mut plan, completed) = plan_like(&view, args.sim_rate).ok_or_else(|| {
+                Usage::says(format!("{}: ", trial_path.display()))
+                    .option("like")
+                    .text(format!(
+                        " needs a whole press: {}",
+                        analysis
+                            .phases
+                            .not_found
+                            .iter()
+                            .map(|(event, why)| format!("{event} not found ({why})"))
+                            .collect::<Vec<_>>()
+                            .join("; ")
+                    ))
+            })?;
+            if let (Some(q), Some(p)) = (analysis.inner_index("elbow"), analysis.phases.complete()) {
+                let elbow = |k: usize| Some(analysis.frames[k].joint_angles_rad[q]);
+                plan.keys[0].elbow_rad = elbow(p.ip);
+                plan.keys[plan.ghjf].elbow_rad = elbow(p.ghjf);
+                // A press that did not finish is simulated to a straight handstand.
+                let last = plan.keys.len() - 1;
+                plan.keys[last].elbow_rad = if completed { elbow(p.fp) } else { None };
+            }
+            let lengths = analysis.chain.links().iter().map(|l| l.length_m).collect();
+            (plan, lengths, trial_path.clone(), Some((analysis, film)))
+        }
+        (None, None) => {
+            return Err(Usage::says("give ")
+                .option("plan")
+                .text(" or ")
+                .option("like")
+                .into())
+        }
+    };
+    let sim_err = |e: SynthesisError| match &e {
+        SynthesisError::Unbalanceable { key: Some(k), .. } if *k < key_names.len() => {
+            Error::refused(format!("{}: key '{}'", source.display(), key_names[*k]), e)
+        }
+        _ => Error::refused(source.display(), e),
+    };
+    let plan_time = format!("{}: the plan's time from IP to FP,", source.display());
+    let warnings: Vec<String> = subject
+        .warnings
+        .iter()
+        .cloned()
+        .chain(press_time_warning(plan.total_time_s(), &plan_time))
+        .collect();
+    let sim = simulate_chain(&subject.subject, variation, &lengths, &plan).map_err(sim_err)?;
+    let label = format!("simulation of {}", source.display());
+    let staged = stage(&args.out)?;
+    let out = staged.dir();
+    std::fs::create_dir_all(out).map_err(|e| io_error(out, "create the output folder", e))?;
+    write_chain_timeseries_file(out, &sim)?;
+    write_summary(
+        &out.join("summary.json"),
+        &chain_simulation_summary(&sim, &plan, &label),
+    )?;
+    let sim_view = sim.three_link_view();
+    let film = match film {
+        Some((film, from)) => {
+            write_chain_outputs(&out.join("film"), &film, &from.context())?;
+            let film_view = film.three_link_view();
+            write_text(&out.join("comparison.csv"), &comparison_csv(&film_view, &sim_view))?;
+            write_figures(
+                out,
+                &handstand_report::figures::comparison_figures(
+                    &source.display().to_string(),
+                    &film_view,
+                    &sim_view,
+                ),
+            )?;
+            Some(film_view)
+        }
+        None => None,
+    };
+    let files = staged.commit()?;
+    Ok(SimulateOutput {
+        files,
+        label,
+        simulation: sim_view,
+        film,
+        variants: Vec::new(),
         warnings,
     })
 }

@@ -84,6 +84,7 @@ pub struct StrengthOutput {
 }
 
 pub fn run(args: &StrengthArgs) -> Result<StrengthOutput, Error> {
+    args.input.formats.pike_only("strength")?;
     let subject = read_subject(&args.subject)?;
     let caps = read_capacities(&args.capacity)?;
     let source = Source::read(&args.trial, &args.input, subject, None, &Silent)?;

@@ -4,7 +4,10 @@
 use crate::analyze::AnalysisInputArgs;
 use crate::embedded::PRESSES;
 use crate::error::{io_error, Error, Usage};
-use crate::outputs::{write_outputs, write_outputs_with_bands, write_text};
+use crate::outputs::{
+    write_chain_timeseries_file, write_outputs, write_outputs_with_bands, write_summary,
+    write_text,
+};
 use crate::progress::Progress;
 use crate::simulate::write_simulation;
 use crate::source::{folder_names, Source};
@@ -12,11 +15,14 @@ use crate::staging::stage;
 use clap::{Args, Parser};
 use handstand::analysis::AnalysisOptions;
 use handstand::paper::{PaperTable2, TABLE2};
-use handstand::study::{study_press, OptimalError, StrengthLimits, OPTIMAL_RATE_HZ};
+use handstand::study::{
+    compare_arms, study_press, OptimalError, StrengthLimits, OPTIMAL_RATE_HZ,
+};
+use handstand_io::summary::chain_simulation_summary;
 use handstand::uncertainty::{assess, UncertaintyOptions};
 use handstand_io::subject_toml::read_subject;
 use handstand_report::findings::Finding;
-use handstand_report::html::RunInfo;
+use handstand_report::html::{ArmsSection, RunInfo};
 use handstand_report::StudiedPress;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -291,6 +297,7 @@ pub struct StudyOutput {
 }
 
 pub fn run(args: &StudyArgs, progress: &dyn Progress) -> Result<StudyOutput, Error> {
+    args.input.formats.pike_only("study")?;
     let started = Instant::now();
     let presses = presses(args, progress)?;
     // The example capacities (examples/capacity.toml, an estimate stated in the file) for the
@@ -420,7 +427,12 @@ pub fn run(args: &StudyArgs, progress: &dyn Progress) -> Result<StudyOutput, Err
         &out.join("table2.csv"),
         &handstand_report::tables::to_csv(&table2, &studied),
     )?;
-    let figures = handstand_report::figures::figures(&studied);
+    let mut figures = handstand_report::figures::figures(&studied);
+    let arms = arms_section(out)?;
+    figures.push((
+        "fig9_bent_arms.svg".into(),
+        handstand_report::figures::arm_figure(&arms.label, &arms.comparison),
+    ));
     for (name, figure) in &figures {
         write_text(&out.join("figures").join(name), &figure.render())?;
     }
@@ -432,7 +444,15 @@ pub fn run(args: &StudyArgs, progress: &dyn Progress) -> Result<StudyOutput, Err
     };
     write_text(
         &out.join("report.html"),
-        &handstand_report::html::report(&studied, &table1, &table2, &findings, &figures, &run),
+        &handstand_report::html::report(
+            &studied,
+            &table1,
+            &table2,
+            &findings,
+            &figures,
+            Some(&arms),
+            &run,
+        ),
     )?;
     let files = staged.commit()?;
     Ok(StudyOutput {
@@ -440,6 +460,41 @@ pub fn run(args: &StudyArgs, progress: &dyn Progress) -> Result<StudyOutput, Err
         studied,
         findings,
         elapsed_ms: started.elapsed().as_secs_f64() * 1000.0,
+    })
+}
+
+/// The folder of the study's straight and bent arms.
+pub const ARMS_FOLDER: &str = "bent-arms";
+
+/// The straight and bent arms of the bent-arm example's body and plan
+/// (`example_presses::BentArmExample`), simulated and written into `out/bent-arms/straight`
+/// and `out/bent-arms/bent`.
+fn arms_section(out: &Path) -> Result<ArmsSection, Error> {
+    let gymnast = &crate::example_presses::GYMNASTS[0];
+    let plan = crate::example_presses::BentArmExample::plan();
+    let comparison = compare_arms(&gymnast.subject(), gymnast.lengths_m, &plan)
+        .map_err(|e| Error::refused("the study's bent-arm press", e))?;
+    let label = format!(
+        "The press of {}'s body (SYNTHETIC, examples/bent-arm)",
+        gymnast.id
+    );
+    for (name, a) in [("straight", &comparison.straight), ("bent", &comparison.bent)] {
+        let dir = out.join(ARMS_FOLDER).join(name);
+        std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, "create the folder", e))?;
+        write_chain_timeseries_file(&dir, a)?;
+        write_summary(
+            &dir.join("summary.json"),
+            &chain_simulation_summary(
+                a,
+                &plan,
+                &format!("simulation of {}'s body with {name} arms", gymnast.id),
+            ),
+        )?;
+    }
+    Ok(ArmsSection {
+        label,
+        folder: ARMS_FOLDER.into(),
+        comparison,
     })
 }
 

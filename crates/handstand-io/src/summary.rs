@@ -248,6 +248,9 @@ pub struct SimulationSummary {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct KeyPostureSummary {
     pub cm_x_m: f64,
+    /// A bent-arm press's planned elbow angle; absent for the pike press.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elbow_deg: Option<f64>,
     pub hip_deg: f64,
     pub shoulder_deg: f64,
     pub time_s: f64,
@@ -828,23 +831,7 @@ pub fn simulation_summary(
         synthetic: true,
         ..Default::default()
     };
-    let mut s = summary(sim, &ctx);
-    s.simulation = Some(SimulationSummary {
-        ghjf_key: plan.ghjf,
-        key_postures: plan
-            .keys
-            .iter()
-            .map(|k| KeyPostureSummary {
-                cm_x_m: k.cm_x_m,
-                hip_deg: k.hip_rad.to_degrees(),
-                shoulder_deg: k.shoulder_rad.to_degrees(),
-                time_s: k.time_s,
-            })
-            .collect(),
-        profile: format!("{:?}", plan.profile),
-        sample_rate_hz: plan.sample_rate_hz,
-        wrist: format!("{:?}", plan.wrist),
-    });
+    let mut s = with_simulation_section(summary(sim, &ctx), plan);
     s.hip_variants = Some(
         variants
             .iter()
@@ -858,6 +845,39 @@ pub fn simulation_summary(
             })
             .collect(),
     );
+    s
+}
+
+/// The summary of a simulation on a variation's chain (`synthesis::simulate_chain`): the
+/// chain's summary (synthetic, from `source`) with the plan (`simulation`).
+pub fn chain_simulation_summary(sim: &ChainAnalysis, plan: &PressPlan, source: &str) -> Summary {
+    let ctx = SummaryContext {
+        input: source.to_string(),
+        synthetic: true,
+        ..Default::default()
+    };
+    with_simulation_section(chain_summary(sim, &ctx), plan)
+}
+
+/// `s` with the `simulation` section of `plan`.
+fn with_simulation_section(mut s: Summary, plan: &PressPlan) -> Summary {
+    s.simulation = Some(SimulationSummary {
+        ghjf_key: plan.ghjf,
+        key_postures: plan
+            .keys
+            .iter()
+            .map(|k| KeyPostureSummary {
+                cm_x_m: k.cm_x_m,
+                elbow_deg: k.elbow_rad.map(f64::to_degrees),
+                hip_deg: k.hip_rad.to_degrees(),
+                shoulder_deg: k.shoulder_rad.to_degrees(),
+                time_s: k.time_s,
+            })
+            .collect(),
+        profile: format!("{:?}", plan.profile),
+        sample_rate_hz: plan.sample_rate_hz,
+        wrist: format!("{:?}", plan.wrist),
+    });
     s
 }
 

@@ -1,10 +1,12 @@
 //! The paper's figures 2 to 8, drawn from the presses of a study.
 
 use crate::style::{look, look_at, Kind, Look, Segment};
+use crate::svg::Stroke;
 use crate::svg::{
     BandArea, Figure, LegendItem, LinePanel, Marker, Panel, Series, Stick, StickPanel,
 };
 use crate::{press, StudiedPress};
+use handstand::chain_analysis::ChainAnalysis;
 use handstand::analysis::{Analysis, Frame};
 
 /// What a curve is plotted against.
@@ -617,4 +619,52 @@ pub fn variant_figure(
         1,
     )
     .render()
+}
+
+/// The study's straight and bent arms of one body (`handstand::study::compare_arms`): the
+/// shoulder torque as a percentage of the planche torque and the elbow torque as a
+/// percentage of the elbow's planche-style torque, from IP to FP against the time from IP,
+/// both presses in each panel, GHJF marked.
+pub fn arm_figure(label: &str, cmp: &handstand::study::ArmComparison) -> Figure {
+    let grey = "#444444";
+    let press = |a: &ChainAnalysis, joint: &str, name: &str, stroke: Stroke| {
+        let q = a.inner_index(joint).expect("the bent-arm chain has it");
+        let (first, last) = a.movement_range();
+        let t0 = a.frames[first].time_s;
+        let mut s = Series::new(
+            name,
+            (first..=last)
+                .map(|k| (a.frames[k].time_s - t0, a.frames[k].pct_planche[q]))
+                .collect(),
+            grey,
+            stroke,
+        );
+        if let Some(g) = a.phases.ghjf.filter(|g| (first..=last).contains(g)) {
+            s = s.with_ghjf(g - first);
+        }
+        s
+    };
+    let panel = |joint: &str, y_label: &str| {
+        Panel::Lines(LinePanel {
+            title: format!("{} ({joint})", label),
+            x_label: "time from IP (s)".into(),
+            y_label: y_label.into(),
+            series: vec![
+                press(&cmp.straight, joint, "straight arms", Stroke::Solid),
+                press(&cmp.bent, joint, "bent arms", Stroke::Dashed),
+            ],
+            reference_y: vec![0.0],
+            ..Default::default()
+        })
+    };
+    Figure::new(
+        "bent-arms",
+        "Straight and bent arms, one body",
+        "The same simulated press (shoulder and hip angles at IP, GHJF and FP, timing, CM above the wrist) on the four-link chain, with the elbows straight throughout and bent at GHJF as planned. SIMULATED presses: model output, not measurements.",
+        vec![
+            panel("shoulder", "shoulder torque (% of planche)"),
+            panel("elbow", "elbow torque (% of its planche torque)"),
+        ],
+        2,
+    )
 }

@@ -133,18 +133,66 @@ fn paper_table(
     out.push_str("</table></div>");
 }
 
+/// The study's straight and bent arms of one body, and where their files are.
+pub struct ArmsSection {
+    /// Whose body and which press, for people.
+    pub label: String,
+    /// The output folder of the two presses (`straight/` and `bent/` inside it).
+    pub folder: String,
+    pub comparison: handstand::study::ArmComparison,
+}
+
+/// The section that sets the straight and bent arms of one body side by side: a table of
+/// their measures, and what bending the arms saves the shoulders and costs the elbows.
+fn arms_section(arms: &ArmsSection) -> String {
+    use handstand::study::ArmMeasures;
+    let [straight, bent] = [&arms.comparison.straight, &arms.comparison.bent].map(ArmMeasures::of);
+    let mut out = String::new();
+    let _ = write!(
+        out,
+        "<h2 id=\"bent-arms\">Straight or bent arms</h2><p>{}, simulated twice on the four-link chain (forearms, upper arms, trunk, legs; docs/VARIATIONS.md): once with the elbows straight throughout, once with them bent to {} deg at GHJF, the shoulder and hip angles at IP, GHJF and FP, the timing and the balance the same. Bending the arms changes the peak shoulder torque from {} to {} % of the planche torque and the shoulder impulse from {} to {} N m s; the elbows then hold up to {} N m ({} % of their planche-style torque), against {} N m ({} %) with the arms straight. SIMULATED presses: model output, not measurements.</p>",
+        escape(&arms.label),
+        fixed(bent.least_elbow_angle_rad.to_degrees(), 0),
+        fixed(straight.peak_shoulder_pct_planche, 0),
+        fixed(bent.peak_shoulder_pct_planche, 0),
+        fixed(straight.shoulder_impulse_nms, 0),
+        fixed(bent.shoulder_impulse_nms, 0),
+        fixed(bent.peak_elbow_torque_nm, 0),
+        fixed(bent.peak_elbow_pct_planche, 0),
+        fixed(straight.peak_elbow_torque_nm, 0),
+        fixed(straight.peak_elbow_pct_planche, 0),
+    );
+    out.push_str("<div class=\"scroll\"><table class=\"cards\"><tr><th class=\"l\">arms</th><th>least elbow angle (deg)</th><th>peak shoulder (% planche)</th><th>shoulder impulse (N m s)</th><th>peak elbow torque (N m)</th><th>peak elbow (% of its planche)</th><th>elbow impulse (N m s)</th><th class=\"l\">files</th></tr>");
+    for (name, folder, m) in [("straight", "straight", straight), ("bent", "bent", bent)] {
+        let _ = write!(
+            out,
+            "<tr><td class=\"l claim\">{name}</td><td data-label=\"least elbow angle (deg)\">{}</td><td data-label=\"peak shoulder (% planche)\">{}</td><td data-label=\"shoulder impulse (N m s)\">{}</td><td data-label=\"peak elbow torque (N m)\">{}</td><td data-label=\"peak elbow (% of its planche)\">{}</td><td data-label=\"elbow impulse (N m s)\">{}</td><td class=\"l\" data-label=\"files\"><a href=\"{f}/{folder}/summary.json\">summary</a>, <code>timeseries.csv</code> beside it</td></tr>",
+            fixed(m.least_elbow_angle_rad.to_degrees(), 1),
+            fixed(m.peak_shoulder_pct_planche, 1),
+            fixed(m.shoulder_impulse_nms, 1),
+            fixed(m.peak_elbow_torque_nm, 1),
+            fixed(m.peak_elbow_pct_planche, 1),
+            fixed(m.elbow_impulse_nms, 1),
+            f = escape(&arms.folder),
+        );
+    }
+    out.push_str("</table></div>");
+    out
+}
+
 pub fn report(
     presses: &[StudiedPress],
     table1: &[TableRow],
     table2: &[TableRow],
     findings: &[Finding],
     figures: &[(String, Figure)],
+    arms: Option<&ArmsSection>,
     run: &RunInfo,
 ) -> String {
     let mut out = String::with_capacity(1 << 20);
     let synthetic = presses.iter().any(|p| p.synthetic);
     let _ = write!(out, "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>handstand study: press handstand biomechanics</title><style>{STYLE}</style></head><body>");
-    out.push_str("<h1>Press handstand study</h1><nav class=\"small\"><a href=\"#findings\">Findings</a> &middot; <a href=\"#tables\">Tables</a> &middot; <a href=\"#figures\">Figures</a> &middot; <a href=\"#explore\">Explore each press</a> &middot; <a href=\"#questions\">Open questions</a> &middot; <a href=\"#methods\">Methods</a></nav>");
+    let _ = write!(out, "<h1>Press handstand study</h1><nav class=\"small\"><a href=\"#findings\">Findings</a> &middot; <a href=\"#tables\">Tables</a> &middot; <a href=\"#figures\">Figures</a> &middot; <a href=\"#explore\">Explore each press</a> &middot; <a href=\"#questions\">Open questions</a> &middot; {}<a href=\"#methods\">Methods</a></nav>", if arms.is_some() { "<a href=\"#bent-arms\">Bent arms</a> &middot; " } else { "" });
     let _ = write!(out, "<p class=\"small\">handstand {} &middot; the model of Prassas (1988), <i>Biomechanical Model of the Press Handstand in Gymnastics</i>, Int. J. Sport Biomech. 4:326-341 &middot; {} press(es) &middot; computed in {:.0} ms</p>", run.version, presses.len(), run.elapsed_ms);
     if synthetic {
         let ids: Vec<&str> = presses
@@ -230,6 +278,9 @@ pub fn report(
     out.push_str(&crate::explorer::section(presses));
 
     out.push_str(&crate::optimal::section(presses));
+    if let Some(arms) = arms {
+        out.push_str(&arms_section(arms));
+    }
 
     out.push_str("<h2>Each press</h2><div class=\"scroll\"><table class=\"cards\"><tr><th class=\"l\">press</th><th>mass (kg)</th><th>planche torque (N m)</th><th>peak shoulder film (% planche)</th><th>peak simul</th><th>max |CM x| (cm)</th><th class=\"l\">files</th><th class=\"l\">warnings</th></tr>");
     for p in presses {

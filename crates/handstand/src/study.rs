@@ -9,7 +9,9 @@ use crate::paper::PaperTiming;
 use crate::phases::Phases;
 use crate::segments::Subject;
 use crate::strength::{check, Capacities, StrengthCheck, Verdict};
-use crate::synthesis::{plan_like, simulate, PressPlan, SynthesisError};
+use crate::chain_analysis::ChainAnalysis;
+use crate::synthesis::{plan_like, simulate, simulate_chain, split_arms, PressPlan, SynthesisError};
+use crate::variation::Variation;
 use std::fmt;
 
 /// A simulation with the hip angle at GHJF reduced, against its base simulation.
@@ -419,6 +421,70 @@ pub fn over_normalized_time(
             value(a0) + u * (value(a1) - value(a0))
         })
         .collect()
+}
+
+/// The same press of the same body with straight and with bent arms (docs/VARIATIONS.md):
+/// both on the bent-arm chain, one with the elbows straight throughout, the other with the
+/// plan's elbow angles; what bending the arms saves the shoulders, and what it costs the
+/// elbows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmComparison {
+    pub straight: ChainAnalysis,
+    pub bent: ChainAnalysis,
+}
+
+/// One press's measures in an [`ArmComparison`], over IP to FP.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmMeasures {
+    pub peak_shoulder_pct_planche: f64,
+    pub shoulder_impulse_nms: f64,
+    /// The largest |elbow torque| and its signed value, N m.
+    pub peak_elbow_torque_nm: f64,
+    pub peak_elbow_pct_planche: f64,
+    pub elbow_impulse_nms: f64,
+    /// The least elbow angle, rad.
+    pub least_elbow_angle_rad: f64,
+}
+
+impl ArmMeasures {
+    pub fn of(a: &ChainAnalysis) -> ArmMeasures {
+        let [shoulder, elbow] = ["shoulder", "elbow"].map(|j| {
+            (
+                a.inner_index(j).expect("the bent-arm chain has it"),
+                a.load_index(j).expect("the bent-arm chain has it"),
+            )
+        });
+        let (k, _) = a.peak_pct_planche(elbow.0);
+        let (first, last) = a.movement_range();
+        ArmMeasures {
+            peak_shoulder_pct_planche: a.peak_pct_planche(shoulder.0).1,
+            shoulder_impulse_nms: a.torque_impulse_nms(shoulder.1),
+            peak_elbow_torque_nm: a.frames[k].loads[elbow.1].torque_nm,
+            peak_elbow_pct_planche: a.frames[k].pct_planche[elbow.0],
+            elbow_impulse_nms: a.torque_impulse_nms(elbow.1),
+            least_elbow_angle_rad: a.frames[first..=last]
+                .iter()
+                .map(|f| f.joint_angles_rad[elbow.0])
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+}
+
+/// Simulates `plan` for `subject` (arms, trunk and legs of `lengths_m`, the arms split at
+/// the elbow by Winter's proportions) with the elbows straight and as the plan bends them.
+pub fn compare_arms(
+    subject: &Subject,
+    lengths_m: [f64; 3],
+    plan: &PressPlan,
+) -> Result<ArmComparison, SynthesisError> {
+    let variation = Variation::BentArm;
+    let lengths = split_arms(variation, lengths_m);
+    let mut straight_plan = plan.clone();
+    straight_plan.keys.iter_mut().for_each(|k| k.elbow_rad = None);
+    Ok(ArmComparison {
+        straight: simulate_chain(subject, variation, &lengths, &straight_plan)?,
+        bent: simulate_chain(subject, variation, &lengths, plan)?,
+    })
 }
 
 #[cfg(test)]

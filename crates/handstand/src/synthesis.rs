@@ -364,6 +364,21 @@ pub fn plan_like(film: &Analysis, sample_rate_hz: f64) -> Option<(PressPlan, boo
 /// (Winter 2009, Figure 4.1, after Drillis and Contini 1966).
 pub const FOREARM_SHARE_OF_ARMS: f64 = 0.146 / (0.146 + 0.186);
 
+/// The link lengths of `variation`'s chain from the three links' (arms, trunk, legs): the
+/// arms split at the elbow by [`FOREARM_SHARE_OF_ARMS`] where the chain has one.
+pub fn split_arms(variation: Variation, lengths_m: [f64; 3]) -> Vec<f64> {
+    let [arms, trunk, legs] = lengths_m;
+    match variation.joint_index("elbow") {
+        Some(_) => vec![
+            FOREARM_SHARE_OF_ARMS * arms,
+            (1.0 - FOREARM_SHARE_OF_ARMS) * arms,
+            trunk,
+            legs,
+        ],
+        None => lengths_m.to_vec(),
+    }
+}
+
 /// A synthesized press on a variation's chain and the times (s) of its phase events.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SynthesizedChainPress {
@@ -476,32 +491,32 @@ pub fn synthesize_chain(
     })
 }
 
-/// [`simulate`] on the chain of `variation`: the press of `plan` for `subject`, its arms of
-/// `lengths_m[0]` split at the elbow by [`FOREARM_SHARE_OF_ARMS`], analysed like a film
-/// without filtering, its phases at the planned keys.
+/// [`simulate`] on the chain of `variation`: the press of `plan` for `subject` with the
+/// chain's link lengths `lengths_m` (pin first), analysed like a film without filtering, its
+/// phases at the planned keys. [`split_arms`] gives a bent-arm chain's lengths from the
+/// three links'.
 pub fn simulate_chain(
     subject: &Subject,
     variation: Variation,
-    lengths_m: [f64; 3],
+    lengths_m: &[f64],
     plan: &PressPlan,
 ) -> Result<ChainAnalysis, SynthesisError> {
     let mut subject = subject.clone();
+    let n = lengths_m.len();
+    let arms: f64 = lengths_m[..n - 2].iter().sum();
     let model = subject
-        .body_model(lengths_m)
+        .body_model([arms, lengths_m[n - 2], lengths_m[n - 1]])
         .map_err(|e| SynthesisError::Analysis(AnalysisError::Segment(e)))?;
     for (o, l) in subject.overrides.iter_mut().zip(model.links) {
         o.length_m = Some(l.length_m);
     }
-    let arms = model.links[0].length_m;
-    let chain_lengths: Vec<f64> = match variation.joint_index("elbow") {
-        Some(_) => vec![
-            FOREARM_SHARE_OF_ARMS * arms,
-            (1.0 - FOREARM_SHARE_OF_ARMS) * arms,
-            model.links[1].length_m,
-            model.links[2].length_m,
-        ],
-        None => model.links.iter().map(|l| l.length_m).collect(),
-    };
+    if n > 3 {
+        // The chain splits the arms: their lengths are `lengths_m`'s, the rest the table's.
+        subject.overrides[0] = Default::default();
+    }
+    let mut chain_lengths = lengths_m.to_vec();
+    chain_lengths[n - 2] = model.links[1].length_m;
+    chain_lengths[n - 1] = model.links[2].length_m;
     let mut warnings = Vec::new();
     let chain = variation_chain(variation, &subject, &chain_lengths, &mut warnings)
         .map_err(SynthesisError::Analysis)?;

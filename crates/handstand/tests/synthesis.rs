@@ -8,7 +8,7 @@ use handstand::profiles::Profile;
 use handstand::segments::{dempster, Subject};
 use handstand::synthesis::{
     simulate, simulate_chain, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl,
-    FOREARM_SHARE_OF_ARMS,
+    split_arms, FOREARM_SHARE_OF_ARMS,
 };
 use handstand::variation::Variation;
 
@@ -245,7 +245,7 @@ fn bad_plans_are_errors() {
 
 #[test]
 fn a_bent_arm_press_with_straight_elbows_is_the_pike_press() {
-    let straight = simulate_chain(&subject(), Variation::BentArm, LENGTHS, &plan()).unwrap();
+    let straight = simulate_chain(&subject(), Variation::BentArm, &split_arms(Variation::BentArm, LENGTHS), &plan()).unwrap();
     // The pike press of the same body: its arms the forearms and upper arms lumped (the
     // table's whole-arm row puts the arm's CM 0.5 mm elsewhere, which moves the balance).
     let model = straight.three_link_view().model;
@@ -282,7 +282,7 @@ fn a_bent_arm_press_bends_the_elbows_as_planned_and_stays_balanced() {
     let d = f64::to_radians;
     let mut p = plan();
     p.keys[1].elbow_rad = Some(d(100.0));
-    let a = simulate_chain(&subject(), Variation::BentArm, LENGTHS, &p).unwrap();
+    let a = simulate_chain(&subject(), Variation::BentArm, &split_arms(Variation::BentArm, LENGTHS), &p).unwrap();
     let q = a.inner_index("elbow").unwrap();
     let at_key = |time_s: f64| {
         a.frames
@@ -311,7 +311,7 @@ fn a_bent_arm_press_bends_the_elbows_as_planned_and_stays_balanced() {
     assert!(a.frames[k].loads[elbow].torque_nm > 100.0, "{}", a.frames[k].loads[elbow].torque_nm);
     let (_, peak) = a.peak_pct_planche(q);
     assert!((-45.0..-20.0).contains(&peak), "{peak}");
-    let straight = simulate_chain(&subject(), Variation::BentArm, LENGTHS, &plan()).unwrap();
+    let straight = simulate_chain(&subject(), Variation::BentArm, &split_arms(Variation::BentArm, LENGTHS), &plan()).unwrap();
     let (_, straight_peak) = straight.peak_pct_planche(q);
     assert!(straight_peak.abs() < peak.abs() / 2.0, "{straight_peak}");
 }
