@@ -70,6 +70,7 @@ fn capitalized(s: &str) -> String {
 const JOINT: &str = "Joint centre, filtered (Winter's zero-lag Butterworth, `handstand::filter`) and mirrored if the trial faced -x; origin at the wrist.";
 const THETA: &str = "Unwrapped atan2 of the link from its chain-proximal to its distal joint, counterclockwise from the right horizontal (docs/CHAIN.md, `handstand::kinematics`).";
 const JOINT_ANGLE: &str = "q_j = theta_{j-1} + 180 - theta_j (docs/CHAIN.md), first value in [-90, 270).";
+const FLEXION_SIDE_ANGLE: &str = "360 - q_j, q_j = theta_{j-1} + 180 - theta_j: measured on the side the joint flexes to (docs/CHAIN.md), first value in [-90, 270).";
 const OMEGA: &str = "Central difference of theta over time (`handstand::differentiation`).";
 const ALPHA: &str = "Second central difference of theta over time (`handstand::differentiation`).";
 const FORCE: &str = "Newton-Euler from the free end inward, F_i = m_i (a_i - g) + F_{i+1} (docs/CHAIN.md, `handstand::inverse_dynamics::newton_euler`).";
@@ -139,16 +140,18 @@ pub fn chain_columns(variation: Variation) -> Vec<ChainColumn> {
             }
             "shoulder_angle_deg" => {
                 for (q, joint) in inner.iter().enumerate() {
+                    let flexion_side = Variation::measured_on_the_flexion_side(joint);
                     out.push(column(
                         format!("{joint}_angle_deg"),
                         "deg",
                         format!(
-                            "{} joint angle (180 with the {} and the {} in line)",
+                            "{} joint angle (180 with the {} and the {} in line{})",
                             capitalized(joint),
                             links[q].replace('_', " "),
-                            links[q + 1].replace('_', " ")
+                            links[q + 1].replace('_', " "),
+                            if flexion_side { ", smaller as it flexes" } else { "" }
                         ),
-                        JOINT_ANGLE,
+                        if flexion_side { FLEXION_SIDE_ANGLE } else { JOINT_ANGLE },
                         Source::JointAngle(q),
                     ));
                 }
