@@ -42,6 +42,7 @@ def read_trial(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    variation: Optional[str] = None,
     model: Optional[str] = None,
     overlay_every: Optional[int] = None,
     max_gap: int = 5,
@@ -56,7 +57,8 @@ def read_trial(
     ``hip_centre``: "harrington" or "davis", the hip centre regression of 3D pelvis markers;
     ``shoulder_offset``: mm, the shoulder centre below the acromion marker; ``static_trial``:
     a static TRC/C3D of the same markers that measures both; ``max_gap``: longest run of
-    missing frames filled. A video file or a folder of numbered PNG/JPEG frames (with
+    missing frames filled; ``variation``: "pike" (the only one a Trial holds; simulate takes
+    "bent-arm" too, docs/VARIATIONS.md). A video file or a folder of numbered PNG/JPEG frames (with
     ``fps``) is read through BlazePose keypoints (docs/VIDEO.md): ``model``: "full" or
     "lite"; ``overlay_every``: an overlay picture each N-th frame (where pictures are written). Raises HandstandError with the
     file, line and column at fault, FileNotFoundError for a missing file."""
@@ -96,6 +98,7 @@ def analyze(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    variation: Optional[str] = None,
     model: Optional[str] = None,
     overlay_every: Optional[int] = None,
     max_gap: int = 5,
@@ -161,6 +164,7 @@ def simulate(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    variation: Optional[str] = None,
     model: Optional[str] = None,
     overlay_every: Optional[int] = None,
     max_gap: int = 5,
@@ -206,6 +210,7 @@ def optimize(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    variation: Optional[str] = None,
     model: Optional[str] = None,
     overlay_every: Optional[int] = None,
     max_gap: int = 5,
@@ -247,6 +252,7 @@ def strength(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    variation: Optional[str] = None,
     model: Optional[str] = None,
     overlay_every: Optional[int] = None,
     max_gap: int = 5,
@@ -286,6 +292,7 @@ def study(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    variation: Optional[str] = None,
     model: Optional[str] = None,
     overlay_every: Optional[int] = None,
     max_gap: int = 5,
@@ -343,6 +350,7 @@ def analyze_many(
     hip_centre: Optional[str] = None,
     shoulder_offset: Optional[float] = None,
     static_trial: Optional[PathLike] = None,
+    variation: Optional[str] = None,
     model: Optional[str] = None,
     overlay_every: Optional[int] = None,
     max_gap: int = 5,

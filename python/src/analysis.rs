@@ -256,6 +256,7 @@ pub fn analyze(
     argv: Vec<String>,
 ) -> PyResult<Analysis> {
     let options: AnalyzeOptions = parse(&argv)?;
+    crate::trial::refuse_other_variations(&options.input.formats)?;
     let subject = Subject::from_arg(subject)?;
     let read;
     let trial: &Trial = match trial.downcast::<Trial>() {

@@ -327,6 +327,8 @@ pub fn _trial_from_state(
     Ok(Trial {
         loaded: LoadedTrial {
             trial,
+            // `read_trial` reads the pike press only, which has no elbow.
+            elbow: None,
             locations,
             filled,
             notes,
@@ -335,6 +337,18 @@ pub fn _trial_from_state(
         source,
         synthetic,
     })
+}
+
+/// The `Trial` and `Analysis` of the Python package are the pike press's (three links): a
+/// `variation=` other than it is refused, naming the command that analyses it.
+pub fn refuse_other_variations(formats: &handstand_app::input::InputArgs) -> PyResult<()> {
+    let v = formats.variation.0;
+    if v == handstand::variation::Variation::Pike {
+        return Ok(());
+    }
+    Err(HandstandError::new_err(format!(
+        "variation=\"{v}\": handstand.Trial and handstand.Analysis hold the pike press's three links; the {v} press is analysed by the command line, `handstand analyze TRIAL --variation {v}` (docs/VARIATIONS.md)"
+    )))
 }
 
 /// Reads a trial file in any format `handstand analyze` reads, with its reader options as
@@ -348,6 +362,7 @@ pub fn read_trial(
     subject: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Trial> {
     let args: ReadArgs = parse(&argv)?;
+    refuse_other_variations(&args.formats)?;
     let subject = match subject {
         Some(s) => Subject::from_arg(s)?.subject,
         None if args.formats.calibrate_from_subject => {

@@ -75,3 +75,18 @@ def test_command_errors():
         handstand.optimize(subject=SUBJECT, time=6.0)
     with pytest.raises(TypeError, match="simulate\\(\\) got an unexpected keyword argument 'plann'"):
         handstand.simulate(subject=SUBJECT, plann="examples/plan.toml")
+
+
+def test_the_bent_arm_press(cli, tmp_path):
+    """simulate takes variation= as the CLI does; the Trial and Analysis objects hold the
+    pike press only and say where the bent-arm press is analysed."""
+    out = cli_files(cli, tmp_path, "simulate", "--subject", SUBJECT, "--plan", "examples/plan.toml",
+                    "--variation", "bent-arm")
+    r = handstand.simulate(subject=SUBJECT, plan="examples/plan.toml", variation="bent-arm")
+    assert r.files["timeseries.csv"] == (out / "timeseries.csv").read_bytes()
+    assert r.summary["variation"] == "bent-arm"
+    assert "T_elbow_Nm" in r.tables["timeseries.csv"]
+    with pytest.raises(handstand.HandstandError, match="--variation bent-arm"):
+        handstand.analyze("examples/bent-arm/press.csv", "examples/bent-arm/press.toml", variation="bent-arm")
+    with pytest.raises(handstand.HandstandError, match="three links"):
+        handstand.read_trial("examples/bent-arm/press.csv", variation="bent-arm")

@@ -10,8 +10,8 @@ use clap::{Args, ValueEnum};
 use handstand::analysis::{Analysis, AnalysisOptions, CutoffChoice, Facing};
 use handstand::gaps::DEFAULT_MAX_GAP_FRAMES;
 use handstand::phases::PhaseOptions;
-use handstand::variation::Variation;
 use handstand::uncertainty::{assess, NoiseModel, UncertaintyOptions, DEFAULT_CUTOFF_SD_HZ};
+use handstand::variation::Variation;
 use handstand_io::output::TrialRow;
 use handstand_io::subject_toml::{read_subject, LoadedSubject};
 use handstand_io::summary::Summary;
@@ -285,7 +285,9 @@ fn analyze_one(
     progress: &dyn Progress,
 ) -> Result<(Analysis, Summary), Error> {
     let variation = args.input.formats.variation.0;
-    if variation != Variation::Pike && (args.uncertainty.uncertainty.is_some() || args.sto || args.trc) {
+    if variation != Variation::Pike
+        && (args.uncertainty.uncertainty.is_some() || args.sto || args.trc)
+    {
         return Err(Usage::says("")
             .option("uncertainty")
             .text(", ")

@@ -24,17 +24,17 @@
 
 use handstand::analysis::{analyze, AnalysisOptions, Trial};
 use handstand::balance::{wrist_angle_for_cm_offset, wrist_angle_for_segments};
+use handstand::chain_analysis::{variation_chain, ChainTrial};
 use handstand::example_design::{DesignProblem, DesignedPress};
 use handstand::paper::{PaperTiming, TABLE2};
 use handstand::posture::segment_angles_from_joints;
 use handstand::profiles::Profile;
 use handstand::segments::{dempster, BodyModel, Subject};
-use handstand::chain_analysis::{variation_chain, ChainTrial};
 use handstand::synthesis::{
     split_arms, synthesize, synthesize_chain, KeyPosture, PressPlan, WristControl,
 };
-use handstand::variation::Variation;
 use handstand::uncertainty::SplitMix64;
+use handstand::variation::Variation;
 use handstand::vec2::Vec2;
 use std::f64::consts::PI;
 

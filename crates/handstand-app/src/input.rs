@@ -7,8 +7,8 @@ use crate::video::{is_video_input, video_keypoints, VideoArgs, VideoSource, OVER
 use clap::builder::PossibleValue;
 use clap::{Args, ValueEnum};
 use handstand::segments::Subject;
-use handstand_io::formats::keypoints::Person;
 use handstand::variation::Variation;
+use handstand_io::formats::keypoints::Person;
 use handstand_io::formats::markers::{Calibration, HipMethod, Plane, Side, ELBOW, JOINTS};
 use handstand_io::read::{read_trial, Format as FileFormat, LoadedTrial, ReadOptions};
 use handstand_io::read::{read_video_keypoints, DEFAULT_MIN_CONFIDENCE};
@@ -73,7 +73,10 @@ pub struct VariationArg(pub Variation);
 
 impl ValueEnum for VariationArg {
     fn value_variants<'a>() -> &'a [Self] {
-        const ALL: [VariationArg; 2] = [VariationArg(Variation::Pike), VariationArg(Variation::BentArm)];
+        const ALL: [VariationArg; 2] = [
+            VariationArg(Variation::Pike),
+            VariationArg(Variation::BentArm),
+        ];
         &ALL
     }
 
@@ -317,12 +320,14 @@ impl InputArgs {
     pub fn pike_only(&self, command: &str) -> Result<(), Error> {
         match self.variation.0 {
             Variation::Pike => Ok(()),
-            v => Err(Usage::says(format!("{command} is offered for the pike press only: "))
-                .option("variation")
-                .text(format!(
-                    " {v} is not (its analysis and simulation are: analyze and simulate)"
-                ))
-                .into()),
+            v => Err(
+                Usage::says(format!("{command} is offered for the pike press only: "))
+                    .option("variation")
+                    .text(format!(
+                        " {v} is not (docs/VARIATIONS.md says what is offered for it)"
+                    ))
+                    .into(),
+            ),
         }
     }
 

@@ -2,9 +2,9 @@
 
 use crate::error::{io_error, Error};
 use crate::example_presses::{BentArmExample, GYMNASTS};
-use handstand::variation::Variation;
 use crate::outputs::write_text;
 use clap::Args;
+use handstand::variation::Variation;
 use handstand_io::trial_csv::{chain_trial_to_csv, trial_to_csv};
 use std::path::PathBuf;
 

@@ -4,13 +4,11 @@
 use crate::error::{io_error, Error};
 use handstand::analysis::Analysis;
 use handstand::chain_analysis::ChainAnalysis;
-use handstand_io::chain_columns::write_chain_timeseries;
 use handstand::uncertainty::Uncertainty;
+use handstand_io::chain_columns::write_chain_timeseries;
 use handstand_io::columns::ExtraColumn;
 use handstand_io::output::write_timeseries_with_bands;
-use handstand_io::summary::{
-    chain_summary, summary, uncertainty_summary, Summary, SummaryContext,
-};
+use handstand_io::summary::{chain_summary, summary, uncertainty_summary, Summary, SummaryContext};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -72,7 +70,9 @@ pub fn write_chain_outputs(
 
 /// Writes the timeseries.csv of an analysis on a variation's chain into `dir`.
 pub fn write_chain_timeseries_file(dir: &Path, a: &ChainAnalysis) -> Result<(), Error> {
-    write_file(&dir.join("timeseries.csv"), |w| write_chain_timeseries(w, a))
+    write_file(&dir.join("timeseries.csv"), |w| {
+        write_chain_timeseries(w, a)
+    })
 }
 
 /// Writes timeseries.csv into `dir` (created if missing), with the bands of

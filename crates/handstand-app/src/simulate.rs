@@ -308,7 +308,12 @@ fn run_chain(args: &SimulateArgs, variation: Variation) -> Result<SimulateOutput
             let loaded = read_plan(plan_path)?;
             key_names = loaded.key_names;
             let lengths = lengths_from_subject(&args.subject, &subject.subject, "simulate --plan")?;
-            (loaded.plan, split_arms(variation, lengths), plan_path.clone(), None)
+            (
+                loaded.plan,
+                split_arms(variation, lengths),
+                plan_path.clone(),
+                None,
+            )
         }
         (None, Some(trial_path)) => {
             let film = Source::read(trial_path, &args.input, subject.clone(), None, &Silent)?;
@@ -328,7 +333,8 @@ fn run_chain(args: &SimulateArgs, variation: Variation) -> Result<SimulateOutput
                             .join("; ")
                     ))
             })?;
-            if let (Some(q), Some(p)) = (analysis.inner_index("elbow"), analysis.phases.complete()) {
+            if let (Some(q), Some(p)) = (analysis.inner_index("elbow"), analysis.phases.complete())
+            {
                 let elbow = |k: usize| Some(analysis.frames[k].joint_angles_rad[q]);
                 plan.keys[0].elbow_rad = elbow(p.ip);
                 plan.keys[plan.ghjf].elbow_rad = elbow(p.ghjf);
@@ -375,7 +381,10 @@ fn run_chain(args: &SimulateArgs, variation: Variation) -> Result<SimulateOutput
         Some((film, from)) => {
             write_chain_outputs(&out.join("film"), &film, &from.context())?;
             let film_view = film.three_link_view();
-            write_text(&out.join("comparison.csv"), &comparison_csv(&film_view, &sim_view))?;
+            write_text(
+                &out.join("comparison.csv"),
+                &comparison_csv(&film_view, &sim_view),
+            )?;
             write_figures(
                 out,
                 &handstand_report::figures::comparison_figures(

@@ -10,8 +10,8 @@ use crate::progress::Progress;
 use crate::video::VideoSource;
 use handstand::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions};
 use handstand::chain_analysis::{analyze_chain, ChainAnalysis, ChainTrial};
-use handstand::variation::Variation;
 use handstand::plausibility::stature_disagreements;
+use handstand::variation::Variation;
 use handstand_io::read::{
     count_filled_gaps, median_link_lengths, preprocess, Format, LoadedTrial, ReadOptions,
 };

@@ -5,8 +5,7 @@ use crate::analyze::AnalysisInputArgs;
 use crate::embedded::PRESSES;
 use crate::error::{io_error, Error, Usage};
 use crate::outputs::{
-    write_chain_timeseries_file, write_outputs, write_outputs_with_bands, write_summary,
-    write_text,
+    write_chain_timeseries_file, write_outputs, write_outputs_with_bands, write_summary, write_text,
 };
 use crate::progress::Progress;
 use crate::simulate::write_simulation;
@@ -15,12 +14,10 @@ use crate::staging::stage;
 use clap::{Args, Parser};
 use handstand::analysis::AnalysisOptions;
 use handstand::paper::{PaperTable2, TABLE2};
-use handstand::study::{
-    compare_arms, study_press, OptimalError, StrengthLimits, OPTIMAL_RATE_HZ,
-};
-use handstand_io::summary::chain_simulation_summary;
+use handstand::study::{compare_arms, study_press, OptimalError, StrengthLimits, OPTIMAL_RATE_HZ};
 use handstand::uncertainty::{assess, UncertaintyOptions};
 use handstand_io::subject_toml::read_subject;
+use handstand_io::summary::chain_simulation_summary;
 use handstand_report::findings::Finding;
 use handstand_report::html::{ArmsSection, RunInfo};
 use handstand_report::StudiedPress;
@@ -478,7 +475,10 @@ fn arms_section(out: &Path) -> Result<ArmsSection, Error> {
         "The press of {}'s body (SYNTHETIC, examples/bent-arm)",
         gymnast.id
     );
-    for (name, a) in [("straight", &comparison.straight), ("bent", &comparison.bent)] {
+    for (name, a) in [
+        ("straight", &comparison.straight),
+        ("bent", &comparison.bent),
+    ] {
         let dir = out.join(ARMS_FOLDER).join(name);
         std::fs::create_dir_all(&dir).map_err(|e| io_error(&dir, "create the folder", e))?;
         write_chain_timeseries_file(&dir, a)?;

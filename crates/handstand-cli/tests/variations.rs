@@ -10,9 +10,21 @@ const BENT: &str = "bent-arm/press.csv";
 const BENT_SUBJECT: &str = "bent-arm/press.toml";
 
 /// Analyses `trial` (with `extra` options) into `out`; the summary and the timeseries.
-fn analyze(trial: &Path, extra: &[&str], out: &Path) -> (serde_json::Value, Vec<String>, Vec<Vec<String>>) {
+fn analyze(
+    trial: &Path,
+    extra: &[&str],
+    out: &Path,
+) -> (serde_json::Value, Vec<String>, Vec<Vec<String>>) {
     let subject = example(BENT_SUBJECT);
-    let mut args = vec!["analyze", s(trial), "--subject", s(&subject), "--out", s(out), "-q"];
+    let mut args = vec![
+        "analyze",
+        s(trial),
+        "--subject",
+        s(&subject),
+        "--out",
+        s(out),
+        "-q",
+    ];
     args.extend_from_slice(extra);
     ok(&args);
     let (header, rows) = csv(&out.join("timeseries.csv"));
@@ -24,7 +36,9 @@ fn column(header: &[String], rows: &[Vec<String>], name: &str) -> Vec<f64> {
         .iter()
         .position(|h| h == name)
         .unwrap_or_else(|| panic!("no column {name} in {header:?}"));
-    rows.iter().map(|r| r[c].parse().unwrap_or(f64::NAN)).collect()
+    rows.iter()
+        .map(|r| r[c].parse().unwrap_or(f64::NAN))
+        .collect()
 }
 
 /// The bent-arm example's joints as read from its CSV: times and, per frame, the wrist,
@@ -33,7 +47,10 @@ fn bent_press() -> (Vec<f64>, Vec<[(f64, f64); 5]>) {
     let (header, rows) = csv(&example(BENT));
     let at = |name: &str| header.iter().position(|h| h == name).unwrap();
     let joints = ["wrist", "elbow", "shoulder", "hip", "ankle"];
-    let t = rows.iter().map(|r| r[at("time")].parse().unwrap()).collect();
+    let t = rows
+        .iter()
+        .map(|r| r[at("time")].parse().unwrap())
+        .collect();
     let p = rows
         .iter()
         .map(|r| {
@@ -67,8 +84,17 @@ fn the_bent_arm_example_is_analysed_on_four_links() {
     let segments: Vec<&String> = sum["segments"].as_object().unwrap().keys().collect();
     assert_eq!(segments, ["forearms", "legs", "trunk", "upper_arms"]);
     for link in ["forearms", "upper_arms", "trunk", "legs"] {
-        for key in ["com_m", "inertia_kgm2", "length_m", "mass_kg", "measured_length_m"] {
-            assert!(sum["segments"][link][key].as_f64().unwrap() > 0.0, "{link}.{key}");
+        for key in [
+            "com_m",
+            "inertia_kgm2",
+            "length_m",
+            "mass_kg",
+            "measured_length_m",
+        ] {
+            assert!(
+                sum["segments"][link][key].as_f64().unwrap() > 0.0,
+                "{link}.{key}"
+            );
         }
     }
     // The forearms and upper arms weigh what Dempster's arms do (0.05 of 68 kg, both arms).
@@ -89,9 +115,20 @@ fn the_bent_arm_example_is_analysed_on_four_links() {
     assert!(sum["phases"]["ghjf"].is_object() && sum["phases"]["fp"].is_object());
     // The columns of docs/VARIATIONS.md, beside the others.
     for name in [
-        "elbow_x_m", "theta4_deg", "elbow_angle_deg", "omega4_rad_s", "alpha4_rad_s2",
-        "F_elbow_x_N", "F_elbow_y_N", "T_elbow_Nm", "T_elbow_pct_planche", "T_shoulder_Nm",
-        "shoulder_angle_deg", "hip_angle_deg", "cm_x_m", "phase",
+        "elbow_x_m",
+        "theta4_deg",
+        "elbow_angle_deg",
+        "omega4_rad_s",
+        "alpha4_rad_s2",
+        "F_elbow_x_N",
+        "F_elbow_y_N",
+        "T_elbow_Nm",
+        "T_elbow_pct_planche",
+        "T_shoulder_Nm",
+        "shoulder_angle_deg",
+        "hip_angle_deg",
+        "cm_x_m",
+        "phase",
     ] {
         assert!(header.iter().any(|h| h == name), "{name} in {header:?}");
     }
@@ -100,7 +137,10 @@ fn the_bent_arm_example_is_analysed_on_four_links() {
     let least = q.iter().copied().fold(f64::INFINITY, f64::min);
     assert!((least - most).abs() < 1e-3, "{least} {most}");
     // The elbow's torque over its planche torque, as the column says.
-    let (t, pct) = (column(&header, &rows, "T_elbow_Nm"), column(&header, &rows, "T_elbow_pct_planche"));
+    let (t, pct) = (
+        column(&header, &rows, "T_elbow_Nm"),
+        column(&header, &rows, "T_elbow_pct_planche"),
+    );
     let planche = e["planche_torque_Nm"].as_f64().unwrap();
     for k in (0..t.len()).step_by(17) {
         assert!((pct[k] - 100.0 * t[k] / planche).abs() < 1e-3 * (1.0 + pct[k].abs()));
@@ -118,18 +158,31 @@ fn the_shoulder_and_hip_loads_do_not_depend_on_how_the_arms_are_split() {
     let (sp, hp, rp) = analyze(&example(BENT), &[], &pike);
     assert!(sp["variation"].is_null());
     assert!(
-        sp["warnings"].as_array().unwrap().iter().any(|w| w.as_str().unwrap().contains("arms length")),
+        sp["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("arms length")),
         "{}",
         sp["warnings"]
     );
     for name in ["T_shoulder_Nm", "F_shoulder_x_N", "T_hip_Nm", "F_hip_y_N"] {
         let (b, p) = (column(&hb, &rb, name), column(&hp, &rp, name));
         for (x, y) in b.iter().zip(&p) {
-            assert!((x - y).abs() <= 2e-6 * (1.0 + y.abs()), "{name}: {x} vs {y}");
+            assert!(
+                (x - y).abs() <= 2e-6 * (1.0 + y.abs()),
+                "{name}: {x} vs {y}"
+            );
         }
     }
-    let (b, p) = (column(&hb, &rb, "T_wrist_Nm"), column(&hp, &rp, "T_wrist_Nm"));
-    assert!(b.iter().zip(&p).any(|(x, y)| (x - y).abs() > 1.0), "the wrist feels the bend");
+    let (b, p) = (
+        column(&hb, &rb, "T_wrist_Nm"),
+        column(&hp, &rp, "T_wrist_Nm"),
+    );
+    assert!(
+        b.iter().zip(&p).any(|(x, y)| (x - y).abs() > 1.0),
+        "the wrist feels the bend"
+    );
 }
 
 /// Pixel coordinates: 500 px per metre, origin at (900, 1000) px, y down.
@@ -210,7 +263,10 @@ fn openpose_elbows_and_a_named_elbow_column() {
     // A handstand CSV whose elbow column has another name: --markers elbow=NAME.
     let (header, rows) = csv(&example(BENT));
     let renamed = scratch("var_renamed").join("press.csv");
-    let mut text = header.join(",").replace("elbow_x,elbow_y", "olecranon_x,olecranon_y") + "\n";
+    let mut text = header
+        .join(",")
+        .replace("elbow_x,elbow_y", "olecranon_x,olecranon_y")
+        + "\n";
     for (r, _) in rows.iter().zip(&t) {
         text.push_str(&(r.join(",") + "\n"));
     }
@@ -281,7 +337,10 @@ fn what_the_bent_arm_press_cannot_do_is_refused() {
         "--out",
         s(&out("d")),
     ]);
-    assert!(e.contains("optimize is offered for the pike press only"), "{e}");
+    assert!(
+        e.contains("optimize is offered for the pike press only"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -302,7 +361,10 @@ fn a_plan_bends_the_elbows_of_a_bent_arm_simulation_only() {
         "--out",
         s(&dir.join("pike")),
     ]);
-    assert!(e.contains("key 'ghjf.elbow_deg'") && e.contains("--variation bent-arm"), "{e}");
+    assert!(
+        e.contains("key 'ghjf.elbow_deg'") && e.contains("--variation bent-arm"),
+        "{e}"
+    );
     let out = dir.join("bent");
     ok(&[
         "simulate",
@@ -320,12 +382,21 @@ fn a_plan_bends_the_elbows_of_a_bent_arm_simulation_only() {
     assert_eq!(sum["variation"], "bent-arm");
     assert_eq!(sum["synthetic"], true);
     let keys = sum["simulation"]["key_postures"].as_array().unwrap();
-    assert_eq!(keys[sum["simulation"]["ghjf_key"].as_u64().unwrap() as usize]["elbow_deg"], 120.0);
+    assert_eq!(
+        keys[sum["simulation"]["ghjf_key"].as_u64().unwrap() as usize]["elbow_deg"],
+        120.0
+    );
     assert!(keys[0].get("elbow_deg").is_none());
     // The CM stays above the wrist with the arms bent, as the plan says (its via postures
     // move it by up to 2 cm).
-    assert!(sum["max_cm_horizontal_m"].as_f64().unwrap() < 0.021, "{}", sum["max_cm_horizontal_m"]);
-    let bad = std::fs::read_to_string(&file).unwrap().replace("elbow_deg = 120", "elbow_deg = 20");
+    assert!(
+        sum["max_cm_horizontal_m"].as_f64().unwrap() < 0.021,
+        "{}",
+        sum["max_cm_horizontal_m"]
+    );
+    let bad = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace("elbow_deg = 120", "elbow_deg = 20");
     std::fs::write(&file, bad).unwrap();
     let e = fails(&[
         "simulate",
@@ -338,5 +409,8 @@ fn a_plan_bends_the_elbows_of_a_bent_arm_simulation_only() {
         "--out",
         s(&dir.join("bad")),
     ]);
-    assert!(e.contains("ghjf.elbow_deg") && e.contains("30° to 190°"), "{e}");
+    assert!(
+        e.contains("ghjf.elbow_deg") && e.contains("30° to 190°"),
+        "{e}"
+    );
 }

@@ -69,7 +69,8 @@ fn capitalized(s: &str) -> String {
 
 const JOINT: &str = "Joint centre, filtered (Winter's zero-lag Butterworth, `handstand::filter`) and mirrored if the trial faced -x; origin at the wrist.";
 const THETA: &str = "Unwrapped atan2 of the link from its chain-proximal to its distal joint, counterclockwise from the right horizontal (docs/CHAIN.md, `handstand::kinematics`).";
-const JOINT_ANGLE: &str = "q_j = theta_{j-1} + 180 - theta_j (docs/CHAIN.md), first value in [-90, 270).";
+const JOINT_ANGLE: &str =
+    "q_j = theta_{j-1} + 180 - theta_j (docs/CHAIN.md), first value in [-90, 270).";
 const FLEXION_SIDE_ANGLE: &str = "360 - q_j, q_j = theta_{j-1} + 180 - theta_j: measured on the side the joint flexes to (docs/CHAIN.md), first value in [-90, 270).";
 const OMEGA: &str = "Central difference of theta over time (`handstand::differentiation`).";
 const ALPHA: &str = "Second central difference of theta over time (`handstand::differentiation`).";
@@ -89,7 +90,9 @@ fn replaced_by_the_chain(name: &str) -> bool {
     joint
         || load
         || name == "hip_angle_deg"
-        || ["theta", "omega", "alpha"].iter().any(|p| name.starts_with(p))
+        || ["theta", "omega", "alpha"]
+            .iter()
+            .any(|p| name.starts_with(p))
 }
 
 /// The columns of `variation`'s `timeseries.csv`, in order.
@@ -149,9 +152,17 @@ pub fn chain_columns(variation: Variation) -> Vec<ChainColumn> {
                             capitalized(joint),
                             links[q].replace('_', " "),
                             links[q + 1].replace('_', " "),
-                            if flexion_side { ", smaller as it flexes" } else { "" }
+                            if flexion_side {
+                                ", smaller as it flexes"
+                            } else {
+                                ""
+                            }
                         ),
-                        if flexion_side { FLEXION_SIDE_ANGLE } else { JOINT_ANGLE },
+                        if flexion_side {
+                            FLEXION_SIDE_ANGLE
+                        } else {
+                            JOINT_ANGLE
+                        },
                         Source::JointAngle(q),
                     ));
                 }
@@ -319,7 +330,12 @@ mod tests {
             .into_iter()
             .map(|c| c.name)
             .collect();
-        let at = |n: &str| names.iter().position(|c| c == n).unwrap_or_else(|| panic!("{n}"));
+        let at = |n: &str| {
+            names
+                .iter()
+                .position(|c| c == n)
+                .unwrap_or_else(|| panic!("{n}"))
+        };
         assert_eq!(names.len(), COLUMNS.len() + 10);
         assert!(at("wrist_y_m") < at("elbow_x_m") && at("elbow_y_m") < at("shoulder_x_m"));
         assert_eq!(at("theta4_deg"), at("theta1_deg") + 3);
@@ -328,7 +344,13 @@ mod tests {
         assert_eq!(at("T_elbow_Nm"), at("F_elbow_x_N") + 2);
         assert!(at("T_wrist_Nm") < at("F_elbow_x_N") && at("T_elbow_Nm") < at("F_shoulder_x_N"));
         assert_eq!(at("T_elbow_pct_planche"), at("T_shoulder_pct_planche") + 1);
-        for n in ["omega4_rad_s", "alpha4_rad_s2", "phase", "cm_x_m", "balance_theta1_deg"] {
+        for n in [
+            "omega4_rad_s",
+            "alpha4_rad_s2",
+            "phase",
+            "cm_x_m",
+            "balance_theta1_deg",
+        ] {
             at(n);
         }
         let md = chain_markdown(Variation::BentArm);

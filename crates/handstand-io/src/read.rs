@@ -32,10 +32,10 @@ use crate::formats::{c3d, kinovea, trc};
 use crate::trial_csv::{parse_trial_csv, JOINT_COLUMNS};
 use handstand::analysis::{Trial, COORDINATE_NAMES};
 use handstand::clock::{regularize, resample_uniform, Clock};
-use handstand::vec2::Vec2;
 use handstand::gaps::{fill_gaps, GapError, DEFAULT_MAX_GAP_FRAMES};
 use handstand::plausibility::check_link_lengths;
 use handstand::statistics::{median, upper_median};
+use handstand::vec2::Vec2;
 use std::path::Path;
 
 /// Where a frame came from in its file: a text line, or a frame of a binary or multi-file
@@ -677,7 +677,11 @@ pub fn preprocess(
             conversion.markers[3]
         ));
     }
-    if let Some(elbow) = conversion.elbow_marker.as_ref().filter(|_| format != Format::Csv || o.markers[ELBOW].is_some()) {
+    if let Some(elbow) = conversion
+        .elbow_marker
+        .as_ref()
+        .filter(|_| format != Format::Csv || o.markers[ELBOW].is_some())
+    {
         notes.push(format!("markers: elbow = {elbow}"));
     }
     notes.extend(conversion.notes);
@@ -777,7 +781,10 @@ pub fn preprocess(
         trial.set_coordinate(c, &coordinate.values);
     }
     if let Some(e) = &mut elbow {
-        let (x, y) = (&series[COORDINATE_NAMES.len()], &series[COORDINATE_NAMES.len() + 1]);
+        let (x, y) = (
+            &series[COORDINATE_NAMES.len()],
+            &series[COORDINATE_NAMES.len() + 1],
+        );
         for (k, p) in e.iter_mut().enumerate() {
             *p = Vec2::new(x.values[k], y.values[k]);
         }

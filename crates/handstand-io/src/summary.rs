@@ -8,7 +8,6 @@
 
 use handstand::analysis::{Analysis, CutoffUsed, COORDINATE_NAMES};
 use handstand::chain_analysis::{coordinate_names, ChainAnalysis, ChainCutoff};
-use handstand::variation::Variation;
 use handstand::inverse_dynamics::SHOULDER;
 use handstand::optimal_press::{
     GhjfShare, OptimalPress, PressProblem, REFINEMENT_TOLERANCE, STARTS_AGREE,
@@ -18,6 +17,7 @@ use handstand::strength::StrengthCheck;
 use handstand::study::HipVariant;
 use handstand::synthesis::PressPlan;
 use handstand::uncertainty::{Counted, Source, Uncertainty};
+use handstand::variation::Variation;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

@@ -167,7 +167,11 @@ pub fn trial_to_csv(trial: &Trial, comment_lines: &[&str]) -> String {
 
 /// [`trial_to_csv`] for a press on a variation's chain: the columns `<joint>_x`, `<joint>_y`
 /// of each of its joints (`elbow_x`, `elbow_y` of a bent-arm press too), pin first.
-pub fn chain_trial_to_csv(trial: &ChainTrial, variation: Variation, comment_lines: &[&str]) -> String {
+pub fn chain_trial_to_csv(
+    trial: &ChainTrial,
+    variation: Variation,
+    comment_lines: &[&str],
+) -> String {
     let mut out = String::new();
     for c in comment_lines {
         out.push_str(&format!("# {c}\n"));

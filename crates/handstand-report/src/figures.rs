@@ -6,8 +6,8 @@ use crate::svg::{
     BandArea, Figure, LegendItem, LinePanel, Marker, Panel, Series, Stick, StickPanel,
 };
 use crate::{press, StudiedPress};
-use handstand::chain_analysis::ChainAnalysis;
 use handstand::analysis::{Analysis, Frame};
+use handstand::chain_analysis::ChainAnalysis;
 
 /// What a curve is plotted against.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -460,7 +460,13 @@ pub const LENGTH_TOLERANCE: f64 = 0.10;
 fn length_warnings(link_lengths: &[Vec<f64>], medians: &[f64], time_s: &[f64]) -> Vec<String> {
     let names: Vec<(&str, &str, &str)> = LinkId::ALL
         .iter()
-        .map(|id| (id.key(), JOINT_NAMES[id.index()], JOINT_NAMES[id.index() + 1]))
+        .map(|id| {
+            (
+                id.key(),
+                JOINT_NAMES[id.index()],
+                JOINT_NAMES[id.index() + 1],
+            )
+        })
         .collect();
     named_length_warnings(&names, link_lengths, medians, time_s)
 }
@@ -727,7 +733,10 @@ pub(crate) fn low_pass(
 /// The warnings the phases give: one per reason an event was not found (a trial that is no
 /// press misses all three for one), and a final position short of the handstand
 /// (`shoulder_at(fp)`, rad).
-pub(crate) fn phase_warnings(phases: &PhaseEvents, shoulder_at: impl Fn(usize) -> f64) -> Vec<String> {
+pub(crate) fn phase_warnings(
+    phases: &PhaseEvents,
+    shoulder_at: impl Fn(usize) -> f64,
+) -> Vec<String> {
     let mut warnings = Vec::new();
     let mut reasons: Vec<(Vec<&str>, &str)> = Vec::new();
     for (event, why) in &phases.not_found {
@@ -847,7 +856,12 @@ fn analyze_with(
             let mut chosen = [0.0; 8];
             for (c, slot) in chosen.iter_mut().enumerate() {
                 let x;
-                (x, *slot) = low_pass(&data.coordinate(c), COORDINATE_NAMES[c], choice, sample_rate_hz)?;
+                (x, *slot) = low_pass(
+                    &data.coordinate(c),
+                    COORDINATE_NAMES[c],
+                    choice,
+                    sample_rate_hz,
+                )?;
                 data.set_coordinate(c, &x);
             }
             match choice {

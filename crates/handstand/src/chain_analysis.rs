@@ -11,12 +11,14 @@
 //! balance angle take the arms' bend into account, and the elbow has loads of its own.
 
 use crate::analysis::{
-    decide_facing, low_pass, named_length_warnings, phase_warnings, scale_warning,
-    validate_points, wrist_travel_warning, AnalysisError, AnalysisOptions, CutoffChoice, Trial,
-    MIN_FRAMES, MIN_FRAMES_FILTERED, MIRRORED_WARNING,
+    decide_facing, low_pass, named_length_warnings, phase_warnings, scale_warning, validate_points,
+    wrist_travel_warning, AnalysisError, AnalysisOptions, CutoffChoice, Trial, MIN_FRAMES,
+    MIN_FRAMES_FILTERED, MIRRORED_WARNING,
 };
 use crate::apparatus::Apparatus;
-use crate::balance::{balance_wrist_angle_for_posture, chain_planche_torque_nm, percent_of_planche};
+use crate::balance::{
+    balance_wrist_angle_for_posture, chain_planche_torque_nm, percent_of_planche,
+};
 use crate::center_of_mass::{center_of_mass_angle, chain_center_of_mass};
 use crate::chain::{Chain, ChainPosture};
 use crate::clock::resample_uniform;
@@ -155,7 +157,10 @@ pub struct ChainAnalysis {
 impl ChainAnalysis {
     /// The index of inner joint `name` in `joint_angles_rad` and `pct_planche`.
     pub fn inner_index(&self, name: &str) -> Option<usize> {
-        self.variation.inner_joints().iter().position(|j| *j == name)
+        self.variation
+            .inner_joints()
+            .iter()
+            .position(|j| *j == name)
     }
 
     /// The index of the load at joint `name` (the link it is proximal to).
@@ -429,7 +434,11 @@ pub fn analyze_chain(
             postures: trial.postures.len(),
         });
     }
-    if let Some(p) = trial.postures.iter().find(|p| p.joints.len() != joint_count) {
+    if let Some(p) = trial
+        .postures
+        .iter()
+        .find(|p| p.joints.len() != joint_count)
+    {
         return Err(AnalysisError::LengthMismatch {
             times: joint_count,
             postures: p.joints.len(),
@@ -531,11 +540,22 @@ pub fn analyze_chain(
     let planche_torque_nm: Vec<f64> = (1..=inner_count)
         .map(|j| chain_planche_torque_nm(chain.links(), j))
         .collect();
-    let angle = |joint: usize| -> Vec<f64> { frames.iter().map(|f| f.joint_angles_rad[joint - 1]).collect() };
+    let angle = |joint: usize| -> Vec<f64> {
+        frames
+            .iter()
+            .map(|f| f.joint_angles_rad[joint - 1])
+            .collect()
+    };
     let phases = detect_phases(
         time_s,
-        &frames.iter().map(|f| f.omega_rad_s[hip - 1]).collect::<Vec<_>>(),
-        &frames.iter().map(|f| f.omega_rad_s[hip]).collect::<Vec<_>>(),
+        &frames
+            .iter()
+            .map(|f| f.omega_rad_s[hip - 1])
+            .collect::<Vec<_>>(),
+        &frames
+            .iter()
+            .map(|f| f.omega_rad_s[hip])
+            .collect::<Vec<_>>(),
         &angle(shoulder),
         &angle(hip),
         &opts.phases,
@@ -563,11 +583,14 @@ pub fn analyze_chain(
         apparatus: Apparatus::default(),
     };
     analysis.greatest_flexion = variation.flexing_joint().map(|joint| {
-        let q = analysis.inner_index(joint).expect("the flexing joint is inner");
+        let q = analysis
+            .inner_index(joint)
+            .expect("the flexing joint is inner");
         let (a, b) = analysis.movement_range();
         (a..=b)
             .min_by(|&i, &k| {
-                analysis.frames[i].joint_angles_rad[q].total_cmp(&analysis.frames[k].joint_angles_rad[q])
+                analysis.frames[i].joint_angles_rad[q]
+                    .total_cmp(&analysis.frames[k].joint_angles_rad[q])
             })
             .expect("a movement has frames")
     });
@@ -666,9 +689,8 @@ mod tests {
                 // The elbow bends the way elbows do: behind (-x of) the wrist-shoulder line of
                 // arms that rise from the hands (docs/CHAIN.md).
                 let q = elbow_deg(t).to_radians();
-                let chord = (forearm * forearm + upper * upper
-                    - 2.0 * forearm * upper * q.cos())
-                .sqrt();
+                let chord =
+                    (forearm * forearm + upper * upper - 2.0 * forearm * upper * q.cos()).sqrt();
                 let p = Posture::from_angles(Vec2::ZERO, th, [chord, 0.55, 0.9]);
                 let lean = (upper * q.sin() / chord).asin();
                 elbows.push(Vec2::from_angle(th[0] + lean) * forearm);
@@ -688,9 +710,13 @@ mod tests {
         let subject = Subject::new(65.0, dempster());
         let opts = AnalysisOptions::default();
         let three = analyze(&trial, &subject, &opts).unwrap();
-        let chain =
-            analyze_chain(&ChainTrial::from_trial(&trial), Variation::Pike, &subject, &opts)
-                .unwrap();
+        let chain = analyze_chain(
+            &ChainTrial::from_trial(&trial),
+            Variation::Pike,
+            &subject,
+            &opts,
+        )
+        .unwrap();
         assert!(three.phases.complete().is_some(), "{:?}", three.phases);
         assert_eq!(chain.phases, three.phases);
         assert_eq!(chain.timing, three.timing);
@@ -704,24 +730,34 @@ mod tests {
             assert_eq!(c.joints, posture.joints().to_vec());
             assert_eq!(c.theta_rad, f.theta_rad.to_vec());
             assert_eq!(c.omega_rad_s, f.omega_rad_s.to_vec());
-            assert_eq!(c.joint_angles_rad, vec![f.shoulder_angle_rad, f.hip_angle_rad]);
+            assert_eq!(
+                c.joint_angles_rad,
+                vec![f.shoulder_angle_rad, f.hip_angle_rad]
+            );
             assert_eq!(c.loads, loads.to_vec());
             assert!(close(c.cm.x, f.cm.x, 1.0) && close(c.cm.y, f.cm.y, 1.0));
             assert_eq!(c.pct_planche[0], f.shoulder_pct_planche);
-            assert_eq!(c.balance_theta1_rad.is_some(), f.balance_theta1_rad.is_some());
+            assert_eq!(
+                c.balance_theta1_rad.is_some(),
+                f.balance_theta1_rad.is_some()
+            );
         }
         assert_eq!(chain.peak_pct_planche(0), {
             let p = three.shoulder_peak();
             (p.frame, p.pct_planche)
         });
-        assert_eq!(chain.torque_impulse_nms(SHOULDER), three.shoulder_impulse_nms());
+        assert_eq!(
+            chain.torque_impulse_nms(SHOULDER),
+            three.shoulder_impulse_nms()
+        );
         assert_eq!(chain.peak_bar_force(), three.peak_bar_force());
         assert_eq!(chain.max_cm_horizontal_m(), three.max_cm_horizontal_m());
         let mut view = chain.three_link_view();
         // The CM is summed in another order (below 1e-15 m), the rest is the same numbers.
         for (v, f) in view.frames.iter_mut().zip(&three.frames) {
             assert!(close(v.cm.x, f.cm.x, 1.0) && close(v.cm_angle_rad, f.cm_angle_rad, 1.0));
-            (v.cm, v.cm_angle_rad, v.balance_theta1_rad) = (f.cm, f.cm_angle_rad, f.balance_theta1_rad);
+            (v.cm, v.cm_angle_rad, v.balance_theta1_rad) =
+                (f.cm, f.cm_angle_rad, f.balance_theta1_rad);
         }
         assert_eq!(view, three);
     }
@@ -774,11 +810,16 @@ mod tests {
         let view = bent.three_link_view();
         let (lumped, dempster_arms) = (view.model.links[WRIST], three.model.links[WRIST]);
         assert!((lumped.length_m - 0.6).abs() < 1e-9);
-        assert!((lumped.com_m - dempster_arms.com_m * 0.6 / dempster_arms.length_m).abs() < 0.03 * 0.6);
+        assert!(
+            (lumped.com_m - dempster_arms.com_m * 0.6 / dempster_arms.length_m).abs() < 0.03 * 0.6
+        );
         assert_eq!(view.model.links[1..], three.model.links[1..]);
         assert_eq!(view.frames[40].loads[SHOULDER], bent.frames[40].loads[2]);
         assert_eq!(view.frames[40].theta_rad[0], bent.frames[40].theta_rad[0]);
-        assert_eq!(view.frames[40].shoulder_angle_rad, bent.frames[40].joint_angles_rad[1]);
+        assert_eq!(
+            view.frames[40].shoulder_angle_rad,
+            bent.frames[40].joint_angles_rad[1]
+        );
         assert_eq!(view.measured_lengths_m[0], lengths[0] + lengths[1]);
     }
 
@@ -808,11 +849,8 @@ mod tests {
         for j in 0..4 {
             let moment: f64 = (j..4)
                 .map(|k| {
-                    let c = crate::center_of_mass::link_center(
-                        &links[k],
-                        f.joints[k],
-                        f.joints[k + 1],
-                    );
+                    let c =
+                        crate::center_of_mass::link_center(&links[k], f.joints[k], f.joints[k + 1]);
                     links[k].mass_kg * (c.x - f.joints[j].x)
                 })
                 .sum();

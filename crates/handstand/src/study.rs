@@ -2,6 +2,7 @@
 //! simulations with a deeper pike; and the measures by which the paper compares them.
 
 use crate::analysis::{analyze, Analysis, AnalysisError, AnalysisOptions, Trial};
+use crate::chain_analysis::ChainAnalysis;
 use crate::optimal_press::{
     optimize, FilmPress, GhjfShare, Objective, OptimalPress, OptimizeError, PressProblem,
 };
@@ -9,8 +10,9 @@ use crate::paper::PaperTiming;
 use crate::phases::Phases;
 use crate::segments::Subject;
 use crate::strength::{check, Capacities, StrengthCheck, Verdict};
-use crate::chain_analysis::ChainAnalysis;
-use crate::synthesis::{plan_like, simulate, simulate_chain, split_arms, PressPlan, SynthesisError};
+use crate::synthesis::{
+    plan_like, simulate, simulate_chain, split_arms, PressPlan, SynthesisError,
+};
 use crate::variation::Variation;
 use std::fmt;
 
@@ -480,7 +482,10 @@ pub fn compare_arms(
     let variation = Variation::BentArm;
     let lengths = split_arms(variation, lengths_m);
     let mut straight_plan = plan.clone();
-    straight_plan.keys.iter_mut().for_each(|k| k.elbow_rad = None);
+    straight_plan
+        .keys
+        .iter_mut()
+        .for_each(|k| k.elbow_rad = None);
     Ok(ArmComparison {
         straight: simulate_chain(subject, variation, &lengths, &straight_plan)?,
         bent: simulate_chain(subject, variation, &lengths, plan)?,

@@ -15,11 +15,11 @@ use crate::analysis::{
     analyze, Analysis, AnalysisError, AnalysisOptions, CutoffChoice, Facing, Trial,
 };
 use crate::balance::{wrist_angle_for_cm_offset, wrist_angle_for_segments};
+use crate::chain::{self, Chain};
+use crate::chain_analysis::{analyze_chain, variation_chain, ChainAnalysis, ChainTrial};
 use crate::phases::PhaseOptions;
 use crate::posture::{segment_angles_from_joints, Posture};
 use crate::profiles::{Curve, Profile, ProfileError};
-use crate::chain::{self, Chain};
-use crate::chain_analysis::{analyze_chain, variation_chain, ChainAnalysis, ChainTrial};
 use crate::segments::{BodyModel, Subject};
 use crate::variation::Variation;
 use crate::vec2::Vec2;
@@ -463,7 +463,10 @@ pub fn synthesize_chain(
         let t = f as f64 / plan.sample_rate_hz;
         let tp = t - plan.rest_before_s;
         let arm: Vec<f64> = arm_curves.iter().map(|c| c.eval(tp).0).collect();
-        let distal: Vec<f64> = theta_curves[shoulder..].iter().map(|c| c.eval(tp).0).collect();
+        let distal: Vec<f64> = theta_curves[shoulder..]
+            .iter()
+            .map(|c| c.eval(tp).0)
+            .collect();
         let theta1 = match plan.wrist {
             WristControl::Given => theta_curves[0].eval(tp).0,
             WristControl::Balance => crate::balance::chain_wrist_angle_for_segments(

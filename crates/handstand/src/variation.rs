@@ -115,7 +115,10 @@ mod tests {
                 assert!(v.inner_joints().contains(&joint), "{v}: {joint}");
             }
         }
-        assert_eq!(Variation::BentArm.inner_joints(), ["elbow", "shoulder", "hip"]);
+        assert_eq!(
+            Variation::BentArm.inner_joints(),
+            ["elbow", "shoulder", "hip"]
+        );
         assert_eq!(Variation::BentArm.joint_index("shoulder"), Some(2));
         assert_eq!(Variation::Pike.joint_index("elbow"), None);
         assert_eq!(Variation::from_key("straddle"), None);

@@ -7,8 +7,8 @@ use handstand::phases::PhaseOptions;
 use handstand::profiles::Profile;
 use handstand::segments::{dempster, Subject};
 use handstand::synthesis::{
-    simulate, simulate_chain, synthesize, KeyPosture, PressPlan, SynthesisError, WristControl,
-    split_arms, FOREARM_SHARE_OF_ARMS,
+    simulate, simulate_chain, split_arms, synthesize, KeyPosture, PressPlan, SynthesisError,
+    WristControl, FOREARM_SHARE_OF_ARMS,
 };
 use handstand::variation::Variation;
 
@@ -245,7 +245,13 @@ fn bad_plans_are_errors() {
 
 #[test]
 fn a_bent_arm_press_with_straight_elbows_is_the_pike_press() {
-    let straight = simulate_chain(&subject(), Variation::BentArm, &split_arms(Variation::BentArm, LENGTHS), &plan()).unwrap();
+    let straight = simulate_chain(
+        &subject(),
+        Variation::BentArm,
+        &split_arms(Variation::BentArm, LENGTHS),
+        &plan(),
+    )
+    .unwrap();
     // The pike press of the same body: its arms the forearms and upper arms lumped (the
     // table's whole-arm row puts the arm's CM 0.5 mm elsewhere, which moves the balance).
     let model = straight.three_link_view().model;
@@ -268,7 +274,8 @@ fn a_bent_arm_press_with_straight_elbows_is_the_pike_press() {
         for (a, b) in [(0, 0), (2, 1), (3, 2), (4, 3)] {
             assert!((c.joints[a] - p.posture.joints()[b]).norm() < 1e-9);
         }
-        let on_line = p.posture.wrist + (p.posture.shoulder - p.posture.wrist) * FOREARM_SHARE_OF_ARMS;
+        let on_line =
+            p.posture.wrist + (p.posture.shoulder - p.posture.wrist) * FOREARM_SHARE_OF_ARMS;
         assert!((c.joints[1] - on_line).norm() < 1e-9);
         assert!((c.joint_angles_rad[0] - std::f64::consts::PI).abs() < 1e-9);
         // The shoulder and the hip hold the same trunk and legs in the same motion.
@@ -282,12 +289,22 @@ fn a_bent_arm_press_bends_the_elbows_as_planned_and_stays_balanced() {
     let d = f64::to_radians;
     let mut p = plan();
     p.keys[1].elbow_rad = Some(d(100.0));
-    let a = simulate_chain(&subject(), Variation::BentArm, &split_arms(Variation::BentArm, LENGTHS), &p).unwrap();
+    let a = simulate_chain(
+        &subject(),
+        Variation::BentArm,
+        &split_arms(Variation::BentArm, LENGTHS),
+        &p,
+    )
+    .unwrap();
     let q = a.inner_index("elbow").unwrap();
     let at_key = |time_s: f64| {
         a.frames
             .iter()
-            .min_by(|x, y| (x.time_s - time_s).abs().total_cmp(&(y.time_s - time_s).abs()))
+            .min_by(|x, y| {
+                (x.time_s - time_s)
+                    .abs()
+                    .total_cmp(&(y.time_s - time_s).abs())
+            })
             .unwrap()
     };
     assert!((at_key(0.5).joint_angles_rad[q].to_degrees() - 180.0).abs() < 1e-6);
@@ -296,10 +313,21 @@ fn a_bent_arm_press_bends_the_elbows_as_planned_and_stays_balanced() {
     // The profile rounds the turn at GHJF: the elbow bends a little past the key, a little
     // after it.
     let g = a.greatest_flexion.unwrap();
-    let (least, when) = (a.frames[g].joint_angles_rad[q].to_degrees(), a.frames[g].time_s);
-    assert!((99.0..100.0).contains(&least) && (when - 2.72).abs() < 0.1, "{least} at {when}");
+    let (least, when) = (
+        a.frames[g].joint_angles_rad[q].to_degrees(),
+        a.frames[g].time_s,
+    );
+    assert!(
+        (99.0..100.0).contains(&least) && (when - 2.72).abs() < 0.1,
+        "{least} at {when}"
+    );
     for f in &a.frames {
-        assert!(f.cm.x.abs() < 1e-9, "the CM {} m off the wrist at {} s", f.cm.x, f.time_s);
+        assert!(
+            f.cm.x.abs() < 1e-9,
+            "the CM {} m off the wrist at {} s",
+            f.cm.x,
+            f.time_s
+        );
     }
     // With the elbows bent (behind the wrist-shoulder line, as elbows bend) the body beyond
     // them lies in front of them: gravity would flex them further, and the elbow holds it
@@ -308,10 +336,20 @@ fn a_bent_arm_press_bends_the_elbows_as_planned_and_stays_balanced() {
     // the body beyond it is never quite on the arm's line; a locked elbow takes it).
     let k = a.phases.ghjf.unwrap();
     let elbow = a.load_index("elbow").unwrap();
-    assert!(a.frames[k].loads[elbow].torque_nm > 100.0, "{}", a.frames[k].loads[elbow].torque_nm);
+    assert!(
+        a.frames[k].loads[elbow].torque_nm > 100.0,
+        "{}",
+        a.frames[k].loads[elbow].torque_nm
+    );
     let (_, peak) = a.peak_pct_planche(q);
     assert!((-45.0..-20.0).contains(&peak), "{peak}");
-    let straight = simulate_chain(&subject(), Variation::BentArm, &split_arms(Variation::BentArm, LENGTHS), &plan()).unwrap();
+    let straight = simulate_chain(
+        &subject(),
+        Variation::BentArm,
+        &split_arms(Variation::BentArm, LENGTHS),
+        &plan(),
+    )
+    .unwrap();
     let (_, straight_peak) = straight.peak_pct_planche(q);
     assert!(straight_peak.abs() < peak.abs() / 2.0, "{straight_peak}");
 }

@@ -1172,13 +1172,27 @@ mod tests {
         };
         // (names, the elbow's markers, a note on its accuracy expected)
         for (names, want, noted) in [
-            (vec!["RWrist", "RElbow", "RShoulder", "RHip", "RAnkle"], vec![1], false),
             (
-                vec!["right_wrist", "right_shoulder", "right_elbow", "right_hip", "right_ankle"],
+                vec!["RWrist", "RElbow", "RShoulder", "RHip", "RAnkle"],
+                vec![1],
+                false,
+            ),
+            (
+                vec![
+                    "right_wrist",
+                    "right_shoulder",
+                    "right_elbow",
+                    "right_hip",
+                    "right_ankle",
+                ],
                 vec![2],
                 false,
             ),
-            (vec!["RWRA", "RWRB", "RELB", "RSHO", "RGTR", "RANK"], vec![2], true),
+            (
+                vec!["RWRA", "RWRB", "RELB", "RSHO", "RGTR", "RANK"],
+                vec![2],
+                true,
+            ),
             (
                 vec!["RWrist", "RShoulder", "RHip", "RAnkle", "RHME", "RHLE"],
                 vec![5, 4],
@@ -1196,7 +1210,9 @@ mod tests {
             let got: Vec<usize> = r.elbow.iter().flat_map(|f| f.source.markers()).collect();
             assert_eq!(got, want, "{names:?}");
             assert_eq!(
-                r.notes.iter().any(|n| n.starts_with("elbow: the epicondyle marker")),
+                r.notes
+                    .iter()
+                    .any(|n| n.starts_with("elbow: the epicondyle marker")),
                 noted,
                 "{names:?}: {:?}",
                 r.notes
@@ -1209,19 +1225,52 @@ mod tests {
         // Not asked for, the elbow is not looked for; asked for and absent, it is an error
         // that names the markers there are and the option that would help.
         let s = set(&["RWrist", "RShoulder", "RHip", "RAnkle"]);
-        assert!(resolve(&s, &MarkerOptions::default()).unwrap().elbow.is_empty());
+        assert!(resolve(&s, &MarkerOptions::default())
+            .unwrap()
+            .elbow
+            .is_empty());
         let e = resolve(&s, &elbow).unwrap_err();
         assert!(e.message.starts_with("no marker matches the right elbow in the OpenPose BODY_25 / COCO / HALPE_26 keypoints markers (e.g. RElbow, or a marker set's RELB (lateral epicondyle);"), "{}", e.message);
         assert_eq!(e.hint, Some(Hint::MarkerName(ELBOW)));
         // Both sides: the midpoint of the two elbows.
-        let both = set(&["RWrist", "LWrist", "RShoulder", "LShoulder", "RHip", "LHip", "RAnkle", "LAnkle", "RElbow", "LElbow"]);
-        let r = resolve(&both, &MarkerOptions { side: Side::Mean, ..elbow.clone() }).unwrap();
+        let both = set(&[
+            "RWrist",
+            "LWrist",
+            "RShoulder",
+            "LShoulder",
+            "RHip",
+            "LHip",
+            "RAnkle",
+            "LAnkle",
+            "RElbow",
+            "LElbow",
+        ]);
+        let r = resolve(
+            &both,
+            &MarkerOptions {
+                side: Side::Mean,
+                ..elbow.clone()
+            },
+        )
+        .unwrap();
         assert_eq!(r.elbow.len(), 2);
-        let (t, c) = to_trial(&both, &MarkerOptions { side: Side::Mean, plane: Plane::Xy, ..elbow }).unwrap();
+        let (t, c) = to_trial(
+            &both,
+            &MarkerOptions {
+                side: Side::Mean,
+                plane: Plane::Xy,
+                ..elbow
+            },
+        )
+        .unwrap();
         let e = c.elbow.unwrap();
         assert_eq!(e.len(), t.time_s.len());
         // Markers 8 and 9 are at x = 8 and 9 mm (`set`): their mean, in metres.
-        assert!((e[1].x - 0.0085).abs() < 1e-12 && (e[1].y - 0.001).abs() < 1e-12, "{:?}", e[1]);
+        assert!(
+            (e[1].x - 0.0085).abs() < 1e-12 && (e[1].y - 0.001).abs() < 1e-12,
+            "{:?}",
+            e[1]
+        );
         assert_eq!(c.elbow_marker.as_deref(), Some("LElbow + RElbow"));
     }
 
