@@ -427,7 +427,7 @@ pub fn run(args: &StudyArgs, progress: &dyn Progress) -> Result<StudyOutput, Err
     let mut figures = handstand_report::figures::figures(&studied);
     let arms = arms_section(out)?;
     figures.push((
-        "fig9_bent_arms.svg".into(),
+        "fig12_bent_arms.svg".into(),
         handstand_report::figures::arm_figure(&arms.label, &arms.comparison),
     ));
     for (name, figure) in &figures {

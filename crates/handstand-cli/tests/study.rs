@@ -26,6 +26,7 @@ fn study_writes_every_file_it_promises() {
         "fig9_optimal_press",
         "fig10_flexibility",
         "fig11_utilisation",
+        "fig12_bent_arms",
     ] {
         let svg = std::fs::read_to_string(out.join("figures").join(format!("{fig}.svg"))).unwrap();
         assert!(
@@ -53,8 +54,16 @@ fn study_writes_every_file_it_promises() {
             );
         }
     }
+    for arms in ["straight", "bent"] {
+        let d = out.join("bent-arms").join(arms);
+        let s = summary(&d.join("summary.json"));
+        assert_eq!(s.variation.as_deref(), Some("bent-arm"));
+        assert!(s.synthetic && d.join("timeseries.csv").is_file());
+    }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.contains("SYNTHETIC DATA") && html.matches("<figure>").count() == 11);
+    assert!(html.contains("SYNTHETIC DATA") && html.matches("<figure>").count() == 12);
+    assert!(html.contains("<h2 id=\"bent-arms\">Straight or bent arms</h2>"));
+    assert!(html.contains("href=\"bent-arms/bent/summary.json\""));
     assert!(
         html.contains("The paper's open questions") && html.contains("per 10&deg; more flexion")
     );

@@ -646,7 +646,7 @@ pub fn arm_figure(label: &str, cmp: &handstand::study::ArmComparison) -> Figure 
     };
     let panel = |joint: &str, y_label: &str| {
         Panel::Lines(LinePanel {
-            title: format!("{} ({joint})", label),
+            title: format!("The {joint}"),
             x_label: "time from IP (s)".into(),
             y_label: y_label.into(),
             series: vec![
@@ -660,7 +660,7 @@ pub fn arm_figure(label: &str, cmp: &handstand::study::ArmComparison) -> Figure 
     Figure::new(
         "bent-arms",
         "Straight and bent arms, one body",
-        "The same simulated press (shoulder and hip angles at IP, GHJF and FP, timing, CM above the wrist) on the four-link chain, with the elbows straight throughout and bent at GHJF as planned. SIMULATED presses: model output, not measurements.",
+        format!("{label}: the same simulated press (shoulder and hip angles at IP, GHJF and FP, timing, CM above the wrist) on the four-link chain, with the elbows straight throughout and bent at GHJF as planned. SIMULATED presses: model output, not measurements."),
         vec![
             panel("shoulder", "shoulder torque (% of planche)"),
             panel("elbow", "elbow torque (% of its planche torque)"),
