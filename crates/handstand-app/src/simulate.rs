@@ -171,6 +171,40 @@ pub fn lengths_from_subject(
     Ok(out)
 }
 
+/// `--like` of a trial without a whole press, naming the events not found and why.
+fn needs_a_whole_press(trial: &Path, phases: &handstand::phases::PhaseEvents) -> Usage {
+    Usage::says(format!("{}: ", trial.display()))
+        .option("like")
+        .text(format!(
+            " needs a whole press: {}",
+            phases
+                .not_found
+                .iter()
+                .map(|(event, why)| format!("{event} not found ({why})"))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ))
+}
+
+fn give_plan_or_like() -> Error {
+    Usage::says("give ")
+        .option("plan")
+        .text(" or ")
+        .option("like")
+        .into()
+}
+
+/// A simulation's error placed in its source: an unbalanceable posture of a plan is named
+/// by its key in the file.
+fn simulation_error(source: &Path, key_names: &[String], e: SynthesisError) -> Error {
+    match &e {
+        SynthesisError::Unbalanceable { key: Some(k), .. } if *k < key_names.len() => {
+            Error::refused(format!("{}: key '{}'", source.display(), key_names[*k]), e)
+        }
+        _ => Error::refused(source.display(), e),
+    }
+}
+
 /// What `simulate` made.
 pub struct SimulateOutput {
     /// The files written, relative to the output folder (`staging::Staged::commit`).
@@ -214,38 +248,14 @@ pub fn run(args: &SimulateArgs) -> Result<SimulateOutput, Error> {
         (None, Some(trial_path)) => {
             let film = Source::read(trial_path, &args.input, subject.clone(), None, &Silent)?;
             let analysis = film.analyze(&args.input.analysis_options())?;
-            let (plan, _) = plan_like(&analysis, args.sim_rate).ok_or_else(|| {
-                Usage::says(format!("{}: ", trial_path.display()))
-                    .option("like")
-                    .text(format!(
-                        " needs a whole press: {}",
-                        analysis
-                            .phases
-                            .not_found
-                            .iter()
-                            .map(|(event, why)| format!("{event} not found ({why})"))
-                            .collect::<Vec<_>>()
-                            .join("; ")
-                    ))
-            })?;
+            let (plan, _) = plan_like(&analysis, args.sim_rate)
+                .ok_or_else(|| needs_a_whole_press(trial_path, &analysis.phases))?;
             let lengths = analysis.model.links.map(|l| l.length_m);
             (plan, lengths, trial_path.clone(), Some((analysis, film)))
         }
-        (None, None) => {
-            return Err(Usage::says("give ")
-                .option("plan")
-                .text(" or ")
-                .option("like")
-                .into())
-        }
+        (None, None) => return Err(give_plan_or_like()),
     };
-    // An unbalanceable posture of a plan is named by its key in the file.
-    let sim_err = |e: SynthesisError| match &e {
-        SynthesisError::Unbalanceable { key: Some(k), .. } if *k < key_names.len() => {
-            Error::refused(format!("{}: key '{}'", source.display(), key_names[*k]), e)
-        }
-        _ => Error::refused(source.display(), e),
-    };
+    let sim_err = |e| simulation_error(&source, &key_names, e);
     check_reductions(&plan, &key_names, &args.hip_reduction, &source)?;
     let plan_time = format!("{}: the plan's time from IP to FP,", source.display());
     let warnings: Vec<String> = warnings
@@ -319,20 +329,8 @@ fn run_chain(args: &SimulateArgs, variation: Variation) -> Result<SimulateOutput
             let film = Source::read(trial_path, &args.input, subject.clone(), None, &Silent)?;
             let analysis = film.analyze_chain(variation, &args.input.analysis_options())?;
             let view = analysis.three_link_view();
-            let (mut plan, completed) = plan_like(&view, args.sim_rate).ok_or_else(|| {
-                Usage::says(format!("{}: ", trial_path.display()))
-                    .option("like")
-                    .text(format!(
-                        " needs a whole press: {}",
-                        analysis
-                            .phases
-                            .not_found
-                            .iter()
-                            .map(|(event, why)| format!("{event} not found ({why})"))
-                            .collect::<Vec<_>>()
-                            .join("; ")
-                    ))
-            })?;
+            let (mut plan, completed) = plan_like(&view, args.sim_rate)
+                .ok_or_else(|| needs_a_whole_press(trial_path, &analysis.phases))?;
             if let (Some(q), Some(p)) = (analysis.inner_index("elbow"), analysis.phases.complete())
             {
                 let elbow = |k: usize| Some(analysis.frames[k].joint_angles_rad[q]);
@@ -345,20 +343,9 @@ fn run_chain(args: &SimulateArgs, variation: Variation) -> Result<SimulateOutput
             let lengths = analysis.chain.links().iter().map(|l| l.length_m).collect();
             (plan, lengths, trial_path.clone(), Some((analysis, film)))
         }
-        (None, None) => {
-            return Err(Usage::says("give ")
-                .option("plan")
-                .text(" or ")
-                .option("like")
-                .into())
-        }
+        (None, None) => return Err(give_plan_or_like()),
     };
-    let sim_err = |e: SynthesisError| match &e {
-        SynthesisError::Unbalanceable { key: Some(k), .. } if *k < key_names.len() => {
-            Error::refused(format!("{}: key '{}'", source.display(), key_names[*k]), e)
-        }
-        _ => Error::refused(source.display(), e),
-    };
+    let sim_err = |e| simulation_error(&source, &key_names, e);
     let plan_time = format!("{}: the plan's time from IP to FP,", source.display());
     let warnings: Vec<String> = subject
         .warnings

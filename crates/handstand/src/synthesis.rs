@@ -301,17 +301,23 @@ pub fn simulate(
         o.length_m = Some(l.length_m);
     }
     let press = synthesize(&model, plan)?;
-    let opts = AnalysisOptions {
+    let opts = as_planned(press.ip_time_s, press.ghjf_time_s, press.fp_time_s);
+    analyze(&press.trial, &subject, &opts).map_err(SynthesisError::Analysis)
+}
+
+/// How a simulation is analysed: its coordinates exact (no filtering), facing +x, its phases
+/// at the planned times (s).
+fn as_planned(ip_time_s: f64, ghjf_time_s: f64, fp_time_s: f64) -> AnalysisOptions {
+    AnalysisOptions {
         cutoff: CutoffChoice::None,
         facing: Facing::PositiveX,
         phases: PhaseOptions {
-            ip_time_s: Some(press.ip_time_s),
-            ghjf_time_s: Some(press.ghjf_time_s),
-            fp_time_s: Some(press.fp_time_s),
+            ip_time_s: Some(ip_time_s),
+            ghjf_time_s: Some(ghjf_time_s),
+            fp_time_s: Some(fp_time_s),
             ..Default::default()
         },
-    };
-    analyze(&press.trial, &subject, &opts).map_err(SynthesisError::Analysis)
+    }
 }
 
 /// The shoulder and hip joint angles of a straight handstand, rad.
@@ -524,15 +530,6 @@ pub fn simulate_chain(
     let chain = variation_chain(variation, &subject, &chain_lengths, &mut warnings)
         .map_err(SynthesisError::Analysis)?;
     let press = synthesize_chain(&chain, variation, plan)?;
-    let opts = AnalysisOptions {
-        cutoff: CutoffChoice::None,
-        facing: Facing::PositiveX,
-        phases: PhaseOptions {
-            ip_time_s: Some(press.ip_time_s),
-            ghjf_time_s: Some(press.ghjf_time_s),
-            fp_time_s: Some(press.fp_time_s),
-            ..Default::default()
-        },
-    };
+    let opts = as_planned(press.ip_time_s, press.ghjf_time_s, press.fp_time_s);
     analyze_chain(&press.trial, variation, &subject, &opts).map_err(SynthesisError::Analysis)
 }
