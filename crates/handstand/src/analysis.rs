@@ -5,6 +5,7 @@
 use crate::balance::{balance_wrist_angle_for_posture, percent_of_planche, planche_torque_nm};
 use crate::center_of_mass::{center_of_mass, center_of_mass_angle};
 use crate::clock::{regularize, resample_uniform, Clock};
+use crate::differentiation::abs_integral;
 use crate::filter::{residual_analysis, zero_lag_low_pass, FilterError};
 use crate::inverse_dynamics::{inverse_dynamics, JointLoads};
 use crate::inverse_dynamics::{SHOULDER, WRIST};
@@ -342,10 +343,7 @@ impl Analysis {
     /// The frames the press measures are taken over: IP to FP, or from the first frame where
     /// IP was not found and to the last where FP was not.
     pub fn movement_range(&self) -> (usize, usize) {
-        (
-            self.phases.ip.unwrap_or(0),
-            self.phases.fp.unwrap_or(self.frames.len() - 1),
-        )
+        self.phases.movement_range(self.frames.len())
     }
 
     fn movement(&self) -> &[Frame] {
@@ -396,13 +394,11 @@ impl Analysis {
     /// Shoulder torque impulse from IP to FP (see `movement_range`), the integral of
     /// |T_shoulder| dt (trapezoids), N m s.
     pub fn shoulder_impulse_nms(&self) -> f64 {
-        self.movement()
-            .windows(2)
-            .map(|w| {
-                0.5 * (w[0].loads[SHOULDER].torque_nm.abs() + w[1].loads[SHOULDER].torque_nm.abs())
-                    * (w[1].time_s - w[0].time_s)
-            })
-            .sum()
+        abs_integral(
+            self.movement()
+                .iter()
+                .map(|f| (f.time_s, f.loads[SHOULDER].torque_nm)),
+        )
     }
 }
 

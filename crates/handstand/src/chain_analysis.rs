@@ -22,6 +22,7 @@ use crate::balance::{
 use crate::center_of_mass::{center_of_mass_angle, chain_center_of_mass};
 use crate::chain::{Chain, ChainPosture};
 use crate::clock::resample_uniform;
+use crate::differentiation::abs_integral;
 use crate::inverse_dynamics::{chain_inverse_dynamics, JointLoad};
 use crate::kinematics::{chain_kinematics, ChainKinematics};
 use crate::phases::{detect_phases, timing, PhaseEvents, Timing};
@@ -172,10 +173,7 @@ impl ChainAnalysis {
 
     /// IP to FP, or the first frame where IP was not found and the last where FP was not.
     pub fn movement_range(&self) -> (usize, usize) {
-        (
-            self.phases.ip.unwrap_or(0),
-            self.phases.fp.unwrap_or(self.frames.len() - 1),
-        )
+        self.phases.movement_range(self.frames.len())
     }
 
     fn movement(&self) -> &[ChainFrame] {
@@ -202,13 +200,11 @@ impl ChainAnalysis {
 
     /// The integral of |T| dt of load `load` over the movement (trapezoids), N m s.
     pub fn torque_impulse_nms(&self, load: usize) -> f64 {
-        self.movement()
-            .windows(2)
-            .map(|w| {
-                0.5 * (w[0].loads[load].torque_nm.abs() + w[1].loads[load].torque_nm.abs())
-                    * (w[1].time_s - w[0].time_s)
-            })
-            .sum()
+        abs_integral(
+            self.movement()
+                .iter()
+                .map(|f| (f.time_s, f.loads[load].torque_nm)),
+        )
     }
 
     /// The frame of the largest wrist (bar) force over the whole trial, and its size, N.

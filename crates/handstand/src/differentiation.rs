@@ -1,4 +1,5 @@
-//! Numerical derivatives of sampled signals (docs/MODEL.md §7).
+//! Numerical derivatives of sampled signals (docs/MODEL.md §7), and the one trapezoid
+//! integral the impulses take.
 //!
 //! Interior samples use the three-point central formulas for non-uniform spacing, which
 //! reduce to `(x[i+1] - x[i-1]) / 2h` and `(x[i+1] - 2 x[i] + x[i-1]) / h²` at a constant step.
@@ -38,9 +39,29 @@ pub fn second_derivative(t: &[f64], x: &[f64]) -> Vec<f64> {
     d
 }
 
+/// The integral of |y| dt by trapezoids over `(t, y)` samples in time order.
+pub fn abs_integral(samples: impl Iterator<Item = (f64, f64)>) -> f64 {
+    let mut previous: Option<(f64, f64)> = None;
+    let mut total = 0.0;
+    for (t, y) in samples {
+        if let Some((t0, y0)) = previous {
+            total += 0.5 * (y0.abs() + y.abs()) * (t - t0);
+        }
+        previous = Some((t, y));
+    }
+    total
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_abs_integral_takes_trapezoids_of_the_magnitude() {
+        let samples = [(0.0, 1.0), (1.0, -1.0), (3.0, 2.0)];
+        assert_eq!(abs_integral(samples.into_iter()), 1.0 + 3.0);
+        assert_eq!(abs_integral([(2.0, 5.0)].into_iter()), 0.0);
+    }
 
     #[test]
     fn exact_on_quadratics_even_with_uneven_steps() {

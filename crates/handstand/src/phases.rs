@@ -50,6 +50,12 @@ pub struct PhaseEvents {
 }
 
 impl PhaseEvents {
+    /// The frames a press's measures are taken over, of a trial of `frames` frames: IP to FP,
+    /// or from the first frame where IP was not found and to the last where FP was not.
+    pub fn movement_range(&self, frames: usize) -> (usize, usize) {
+        (self.ip.unwrap_or(0), self.fp.unwrap_or(frames - 1))
+    }
+
     /// All three events, when the trial holds a whole press.
     pub fn complete(&self) -> Option<Phases> {
         Some(Phases {
