@@ -792,6 +792,9 @@ mod tests {
         }
         let q = bent.inner_index("elbow").unwrap();
         assert_eq!(q, 0);
+        assert_eq!(bent.inner_index("shoulder"), Some(1));
+        assert_eq!(bent.inner_index("hip"), Some(2));
+        assert_eq!(bent.inner_index("wrist"), None);
         let g = bent.greatest_flexion.unwrap();
         assert!((bent.frames[g].joint_angles_rad[q].to_degrees() - 110.0).abs() < 0.1);
         assert!((bent.frames[g].time_s - 1.5).abs() <= 0.02);
@@ -805,6 +808,15 @@ mod tests {
         // arm (docs/SEGMENTS.md).
         let view = bent.three_link_view();
         let (lumped, dempster_arms) = (view.model.links[WRIST], three.model.links[WRIST]);
+        // Lumped by parallel axes: the CM of the two, each link's inertia moved to it.
+        let [f, u] = [bent.chain.links()[0], bent.chain.links()[1]];
+        let com = (f.mass_kg * f.com_m + u.mass_kg * (f.length_m + u.com_m)) / lumped.mass_kg;
+        let inertia = f.inertia_kgm2
+            + f.mass_kg * (f.com_m - com).powi(2)
+            + u.inertia_kgm2
+            + u.mass_kg * (f.length_m + u.com_m - com).powi(2);
+        assert!((lumped.com_m - com).abs() < 1e-12);
+        assert!((lumped.inertia_kgm2 - inertia).abs() < 1e-12);
         assert!((lumped.length_m - 0.6).abs() < 1e-9);
         assert!(
             (lumped.com_m - dempster_arms.com_m * 0.6 / dempster_arms.length_m).abs() < 0.03 * 0.6
@@ -817,6 +829,64 @@ mod tests {
             bent.frames[40].joint_angles_rad[1]
         );
         assert_eq!(view.measured_lengths_m[0], lengths[0] + lengths[1]);
+    }
+
+    #[test]
+    fn an_irregular_clock_is_resampled_with_a_warning() {
+        let (mut trial, elbow) = motion(|_| 150.0);
+        for (k, t) in trial.time_s.iter_mut().enumerate() {
+            *t += if k % 2 == 1 { 0.004 } else { 0.0 };
+        }
+        let opts = AnalysisOptions {
+            cutoff: CutoffChoice::None,
+            ..Default::default()
+        };
+        let chain = ChainTrial::with_elbow(&trial, &elbow);
+        let a = analyze_chain(
+            &chain,
+            Variation::BentArm,
+            &Subject::new(65.0, dempster()),
+            &opts,
+        )
+        .unwrap();
+        assert!(
+            a.warnings.iter().any(|w| w.starts_with(
+                "the time steps vary from 0.0160 s to 0.0240 s: the trial was resampled"
+            )),
+            "{:?}",
+            a.warnings
+        );
+        let step = a.frames[1].time_s - a.frames[0].time_s;
+        assert!((step - 2.984 / 149.0).abs() < 1e-12, "{step}");
+    }
+
+    #[test]
+    fn the_view_keeps_each_joints_own_cutoff() {
+        let (trial, elbow) = motion(|t| {
+            let u = ((t - 0.5) / 2.0).clamp(0.0, 1.0);
+            180.0 - 40.0 * (PI * u).sin()
+        });
+        let opts = AnalysisOptions {
+            cutoff: CutoffChoice::Auto,
+            ..Default::default()
+        };
+        let a = analyze_chain(
+            &ChainTrial::with_elbow(&trial, &elbow),
+            Variation::BentArm,
+            &Subject::new(65.0, dempster()),
+            &opts,
+        )
+        .unwrap();
+        let ChainCutoff::PerCoordinate(c) = &a.cutoff else {
+            panic!("{:?}", a.cutoff)
+        };
+        assert_eq!(c.len(), 10);
+        assert!(c.iter().any(|&hz| hz != c[0]), "{c:?}");
+        let crate::analysis::CutoffUsed::PerCoordinate(v) = a.three_link_view().cutoff else {
+            panic!("the view has the chain's cutoffs")
+        };
+        // Wrist, shoulder, hip and ankle: the chain's coordinates 0-1 and 4-9.
+        assert_eq!(v, [c[0], c[1], c[4], c[5], c[6], c[7], c[8], c[9]]);
     }
 
     #[test]
