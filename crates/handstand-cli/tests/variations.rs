@@ -414,3 +414,40 @@ fn a_plan_bends_the_elbows_of_a_bent_arm_simulation_only() {
         "{e}"
     );
 }
+
+#[test]
+fn a_messy_bent_arm_file_gives_the_clean_files_answers() {
+    // Millimetres, a clock rounded to 0.01 s, three frames without the elbow.
+    let (header, rows) = csv(&example(BENT));
+    let elbow = [
+        header.iter().position(|h| h == "elbow_x").unwrap(),
+        header.iter().position(|h| h == "elbow_y").unwrap(),
+    ];
+    let mut text = header.join(",") + "\n";
+    for (k, r) in rows.iter().enumerate() {
+        let cells: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(c, v)| {
+                let v: f64 = v.parse().unwrap();
+                match c {
+                    0 => format!("{v:.2}"),
+                    _ if (60..=62).contains(&k) && elbow.contains(&c) => String::new(),
+                    _ => format!("{:.2}", v * 1000.0),
+                }
+            })
+            .collect();
+        text.push_str(&(cells.join(",") + "\n"));
+    }
+    let file = scratch("var_messy").join("press.csv");
+    std::fs::write(&file, text).unwrap();
+    let out = scratch("var_messy_out");
+    let (got, _, _) = analyze(&file, &["--variation", "bent-arm", "--units", "mm"], &out);
+    agrees(&got, 0.5, 0.5);
+    let gaps = got["filled_gaps"].to_string();
+    assert!(
+        gaps.contains("elbow_x: 3 frame(s) from frame 60 (line 62)"),
+        "{gaps}"
+    );
+    assert!(got["input_notes"].to_string().contains("rounded to 0.01 s"));
+}

@@ -207,23 +207,6 @@ impl ChainAnalysis {
         )
     }
 
-    /// The frame of the largest wrist (bar) force over the whole trial, and its size, N.
-    pub fn peak_bar_force(&self) -> (usize, f64) {
-        self.frames
-            .iter()
-            .enumerate()
-            .map(|(k, f)| (k, f.loads[0].force_n.norm()))
-            .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best })
-    }
-
-    /// Largest |horizontal CM offset from the wrist| over the movement, m.
-    pub fn max_cm_horizontal_m(&self) -> f64 {
-        self.movement()
-            .iter()
-            .map(|f| f.cm.x.abs())
-            .fold(0.0, f64::max)
-    }
-
     /// The analysis on `apparatus`, with its warning where the ankle goes where that
     /// apparatus does not let it (`apparatus::warning`).
     pub fn on_apparatus(mut self, apparatus: Apparatus) -> ChainAnalysis {
@@ -746,8 +729,6 @@ mod tests {
             chain.torque_impulse_nms(SHOULDER),
             three.shoulder_impulse_nms()
         );
-        assert_eq!(chain.peak_bar_force(), three.peak_bar_force());
-        assert_eq!(chain.max_cm_horizontal_m(), three.max_cm_horizontal_m());
         let mut view = chain.three_link_view();
         // The CM is summed in another order (below 1e-15 m), the rest is the same numbers.
         for (v, f) in view.frames.iter_mut().zip(&three.frames) {
